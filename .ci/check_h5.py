@@ -1,0 +1,188 @@
+#!/usr/bin/env python3
+"""Check a finished mesoshock run file with h5py, an independent HDF5 reader
+(the reference C library), so CI proves the files are standard HDF5.
+
+Usage: python3 .ci/check_h5.py FILE.h5
+
+Exits 0 and prints "h5py check passed: FILE (N snapshots, nx x ny)" when the
+file is a complete run with a consistent layout; otherwise prints every problem
+found and exits 1.
+"""
+
+import sys
+
+try:
+    import h5py
+    import numpy as np
+except ImportError as exc:  # pragma: no cover - environment problem
+    print(f"check_h5.py needs h5py and numpy: {exc}", file=sys.stderr)
+    sys.exit(1)
+
+
+def text(value):
+    """Attribute value as str (fixed-length strings arrive as bytes)."""
+    if isinstance(value, (bytes, np.bytes_)):
+        return value.decode("utf-8")
+    if isinstance(value, np.ndarray) and value.shape == ():
+        return text(value[()])
+    return str(value)
+
+
+def scalar(value):
+    """Attribute value as a Python number (accepts 0-d or 1-element arrays)."""
+    arr = np.asarray(value)
+    if arr.size != 1:
+        raise ValueError(f"expected a scalar, got shape {arr.shape}")
+    return arr.reshape(()).item()
+
+
+def check(path):
+    problems = []
+
+    def fail(msg):
+        problems.append(msg)
+
+    with h5py.File(path, "r") as f:
+        root = f.attrs
+
+        # Root attributes.
+        if "complete" not in root:
+            fail("root attr 'complete' missing")
+        elif scalar(root["complete"]) != 1:
+            reason = text(root["incomplete_reason"]) if "incomplete_reason" in root else "none given"
+            fail(f"root attr complete = {scalar(root['complete'])} (incomplete_reason: {reason})")
+        if "cycles" not in root:
+            fail("root attr 'cycles' missing")
+        elif not scalar(root["cycles"]) > 0:
+            fail(f"root attr cycles = {scalar(root['cycles'])}, expected > 0")
+        for name in ("wall_seconds", "cell_updates_per_second", "config", "units",
+                     "mesoshock_version"):
+            if name not in root:
+                fail(f"root attr '{name}' missing")
+        if "config" in root and not text(root["config"]).strip():
+            fail("root attr 'config' is empty")
+
+        # Grid.
+        missing = [n for n in ("grid/x_nodes", "grid/y_nodes", "grid/x_cells", "grid/y_cells")
+                   if n not in f]
+        for name in missing:
+            fail(f"dataset /{name} missing")
+        if missing:
+            return problems, 0, 0, 0
+        x_nodes = f["grid/x_nodes"][()]
+        y_nodes = f["grid/y_nodes"][()]
+        if x_nodes.ndim != 1 or y_nodes.ndim != 1:
+            fail("grid node arrays are not 1-D")
+            return problems, 0, 0, 0
+        for name, nodes in (("x_nodes", x_nodes), ("y_nodes", y_nodes)):
+            if nodes.size < 2 or not np.all(np.diff(nodes) > 0):
+                fail(f"/grid/{name} is not strictly increasing with >= 2 entries")
+
+        # Fields: nx, ny are derived from the first cell-centred dataset, then
+        # every field is checked against them by its centring attribute.
+        if "fields" not in f:
+            fail("group /fields missing")
+            return problems, 0, 0, 0
+        snaps = sorted(f["fields"].keys())
+        if not snaps:
+            fail("no snapshots in /fields")
+        groups = []
+        for snap in snaps:
+            g = f["fields"][snap]
+            if isinstance(g, h5py.Group):
+                groups.append((f"/fields/{snap}", g))
+            else:
+                fail(f"/fields/{snap} is not a group")
+        nx = ny = None
+        for _, g in groups:
+            for ds in g.values():
+                if (isinstance(ds, h5py.Dataset) and ds.ndim == 2
+                        and text(ds.attrs.get("centring", "")) == "cell"):
+                    ny, nx = ds.shape
+                    break
+            if nx is not None:
+                break
+        if nx is None:
+            fail("no cell-centred 2-D field found to derive nx, ny from")
+            return problems, len(snaps), 0, 0
+        if x_nodes.size != nx + 1:
+            fail(f"/grid/x_nodes has {x_nodes.size} entries, expected nx+1 = {nx + 1}")
+        if y_nodes.size != ny + 1:
+            fail(f"/grid/y_nodes has {y_nodes.size} entries, expected ny+1 = {ny + 1}")
+        expected = {"cell": (ny, nx), "node": (ny + 1, nx + 1)}
+        for where, g in groups:
+            if len(where.rsplit("/", 1)[-1]) < 6 or not where.rsplit("/", 1)[-1].isdigit():
+                fail(f"{where}: group name is not a zero-padded snapshot number")
+            for name in ("time", "cycle"):
+                if name not in g.attrs:
+                    fail(f"{where}: attr '{name}' missing")
+            if "density" not in g:
+                fail(f"{where}: dataset 'density' missing")
+            for name, ds in g.items():
+                if not isinstance(ds, h5py.Dataset):
+                    fail(f"{where}/{name} is not a dataset")
+                    continue
+                centring = text(ds.attrs["centring"]) if "centring" in ds.attrs else None
+                if centring not in expected:
+                    fail(f"{where}/{name}: attr 'centring' is {centring!r}, expected 'cell' or 'node'")
+                elif ds.shape != expected[centring]:
+                    fail(f"{where}/{name}: {centring} field shape {ds.shape}, "
+                         f"expected {expected[centring]}")
+                if ds.dtype != np.float64:
+                    fail(f"{where}/{name}: dtype {ds.dtype}, expected float64")
+                elif not np.all(np.isfinite(ds[()])):
+                    fail(f"{where}/{name}: contains non-finite values")
+
+        # Diagnostics.
+        if "diagnostics" not in f:
+            fail("group /diagnostics missing")
+        else:
+            diag = f["diagnostics"]
+            lengths = {}
+            for name, ds in diag.items():
+                if not isinstance(ds, h5py.Dataset) or ds.ndim != 1:
+                    fail(f"/diagnostics/{name} is not a 1-D dataset")
+                    continue
+                lengths[name] = ds.shape[0]
+            if "time" not in diag:
+                fail("/diagnostics/time missing")
+            else:
+                t = diag["time"][()]
+                if t.size == 0:
+                    fail("/diagnostics/time is empty")
+                elif not np.all(np.diff(t) > 0):
+                    fail("/diagnostics/time is not strictly increasing")
+            if len(set(lengths.values())) > 1:
+                fail(f"/diagnostics series differ in length: {lengths}")
+
+        # Every dataset carries units, except the dimensionless cycle count.
+        def visit(name, obj):
+            if isinstance(obj, h5py.Dataset) and name.split("/")[-1] != "cycle":
+                if "units" not in obj.attrs:
+                    fail(f"/{name}: attr 'units' missing")
+        f.visititems(visit)
+
+    return problems, len(snaps), nx, ny
+
+
+def main(argv):
+    if len(argv) != 2:
+        print("usage: python3 .ci/check_h5.py FILE.h5", file=sys.stderr)
+        return 1
+    path = argv[1]
+    try:
+        problems, nsnap, nx, ny = check(path)
+    except (OSError, KeyError, ValueError) as exc:
+        print(f"h5py check FAILED: {path}: {exc}")
+        return 1
+    if problems:
+        print(f"h5py check FAILED: {path}:")
+        for p in problems:
+            print(f"  - {p}")
+        return 1
+    print(f"h5py check passed: {path} ({nsnap} snapshots, {nx} x {ny})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

@@ -1,0 +1,168 @@
+//! Reading a scene: TOML syntax, overrides, schema, validation — each failure an
+//! error that names the file, the key path, the value and what is allowed.
+
+use super::{Scene, apply_override, validate};
+use std::fmt;
+use std::path::Path;
+
+/// A scene that cannot be used, with where and why.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneError {
+    /// The scene file as given on the command line.
+    pub file: String,
+    /// Dotted key path of the offending entry, when known.
+    pub key: Option<String>,
+    /// Line and column (1-based) for syntax errors.
+    pub position: Option<(usize, usize)>,
+    /// What is wrong and what is allowed.
+    pub message: String,
+}
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        write!(f, "{}", self.file)?;
+        if let Some((l, c)) = self.position {
+            write!(f, ":{l}:{c}")?;
+        }
+        if let Some(k) = &self.key {
+            write!(f, ": {k}")?;
+        }
+        write!(f, ": {}", self.message)
+    }
+}
+
+impl std::error::Error for SceneError {}
+
+impl SceneError {
+    pub fn at(file: &str, key: impl Into<String>, message: impl Into<String>) -> Self {
+        Self { file: file.to_string(), key: Some(key.into()), position: None, message: message.into() }
+    }
+}
+
+/// Reads, overrides, parses and validates the scene at `path`.
+/// `overrides` are `key.path=value` strings as given to `--set`.
+pub fn load_scene(path: &Path, overrides: &[String]) -> Result<(Scene, String), SceneError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+        file: file.clone(),
+        key: None,
+        position: None,
+        message: format!("cannot read the scene file: {e}"),
+    })?;
+    let scene = parse_scene(&text, &file, overrides)?;
+    Ok((scene, text))
+}
+
+/// Parses scene text (`file` only labels errors).
+pub fn parse_scene(text: &str, file: &str, overrides: &[String]) -> Result<Scene, SceneError> {
+    let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+        let position = e.span().map(|s| line_col(text, s.start));
+        SceneError { file: file.to_string(), key: None, position, message: format!("TOML syntax: {}", e.message().trim()) }
+    })?;
+    for ov in overrides {
+        let (key, value) = ov.split_once('=').ok_or_else(|| SceneError {
+            file: "--set".into(),
+            key: None,
+            position: None,
+            message: format!("`{ov}` is not key.path=value"),
+        })?;
+        apply_override(&mut table, key.trim(), value.trim()).map_err(|m| SceneError {
+            file: "--set".into(),
+            key: Some(key.trim().to_string()),
+            position: None,
+            message: m,
+        })?;
+    }
+    let scene: Scene = serde_path_to_error::deserialize(table).map_err(|e| {
+        let key = e.path().to_string();
+        let message = with_suggestion(&e.inner().to_string());
+        SceneError { file: file.to_string(), key: (key != ".").then_some(key), position: None, message }
+    })?;
+    validate(&scene).map_err(|(key, message)| SceneError::at(file, key, message))?;
+    Ok(scene)
+}
+
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+/// Adds "did you mean …?" to serde's unknown-field/variant messages.
+fn with_suggestion(msg: &str) -> String {
+    let msg = msg.trim().to_string();
+    let Some(rest) = msg.strip_prefix("unknown field `").or_else(|| msg.strip_prefix("unknown variant `")) else {
+        return msg;
+    };
+    let Some((bad, tail)) = rest.split_once('`') else { return msg };
+    let candidates: Vec<&str> = tail.split('`').skip(1).step_by(2).collect();
+    let best = candidates
+        .iter()
+        .map(|c| (strsim::damerau_levenshtein(bad, c), *c))
+        .filter(|(d, c)| *d <= 2.max(c.len() / 3))
+        .min();
+    match best {
+        Some((_, c)) => format!("{msg}; did you mean `{c}`?"),
+        None => msg,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MINIMAL: &str = r#"
+[grid]
+cells = [10, 2]
+size = [1.0, 0.2]
+[time]
+end = 0.1
+[[materials]]
+name = "gas"
+eos = { type = "ideal_gas", gamma = 1.4 }
+[initial.background]
+material = "gas"
+density = 1.0
+pressure = 1.0
+"#;
+
+    #[test]
+    fn minimal_scene_parses() {
+        let s = parse_scene(MINIMAL, "m.toml", &[]).unwrap();
+        assert_eq!(s.grid.cells, [10, 2]);
+        assert_eq!(s.time.cfl, 0.4);
+    }
+
+    #[test]
+    fn misspelt_key_suggests_the_valid_one() {
+        let text = MINIMAL.replace("size =", "sise =");
+        let e = parse_scene(&text, "m.toml", &[]).unwrap_err();
+        let s = e.to_string();
+        assert!(s.starts_with("m.toml: grid"), "{s}");
+        assert!(s.contains("did you mean `size`?"), "{s}");
+    }
+
+    #[test]
+    fn override_changes_value_and_is_validated() {
+        let s = parse_scene(MINIMAL, "m.toml", &["time.end=0.5".into()]).unwrap();
+        assert_eq!(s.time.end, 0.5);
+        let e = parse_scene(MINIMAL, "m.toml", &["initial.background.density=-1".into()]).unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("initial.background.density"));
+        assert!(e.message.contains("-1"), "{}", e.message);
+    }
+
+    #[test]
+    fn syntax_error_has_line_and_column() {
+        let e = parse_scene("[grid\ncells = 1", "bad.toml", &[]).unwrap_err();
+        assert_eq!(e.position.map(|p| p.0), Some(1));
+        assert!(e.to_string().starts_with("bad.toml:1:"));
+    }
+
+    #[test]
+    fn unknown_eos_type_suggests() {
+        let text = MINIMAL.replace("ideal_gas", "ideal_gass");
+        let e = parse_scene(&text, "m.toml", &[]).unwrap_err();
+        assert!(e.to_string().contains("did you mean `ideal_gas`?"), "{e}");
+    }
+}

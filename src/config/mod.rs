@@ -1,0 +1,318 @@
+//! Scene files: typed, SI-unit TOML descriptions of a run.
+//!
+//! A scene is read as TOML, scalar `--set key.path=value` overrides are applied to
+//! the parsed table, and the result is deserialised into [`Scene`] with unknown keys
+//! refused (`deny_unknown_fields`), then checked by [`validate`]. Every error names
+//! the file, the key path, the offending value and what is allowed.
+
+mod boundary;
+mod load;
+mod overrides;
+mod validate;
+
+pub use boundary::{BoundaryKind, BoundarySpec};
+pub use load::{SceneError, load_scene, parse_scene};
+pub use overrides::apply_override;
+
+use serde::Deserialize;
+
+/// A whole scene. All quantities SI: m, kg, s, Pa, J/kg, K.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Free-text title, stored in the output.
+    #[serde(default)]
+    pub title: String,
+    pub grid: GridSpec,
+    pub time: TimeSpec,
+    #[serde(default)]
+    pub numerics: Numerics,
+    #[serde(default)]
+    pub boundary: Boundaries,
+    pub materials: Vec<MaterialSpec>,
+    pub initial: InitialSpec,
+    #[serde(default)]
+    pub output: OutputSpec,
+}
+
+/// The fixed Eulerian grid.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct GridSpec {
+    /// Cells along x and y.
+    pub cells: [u64; 2],
+    /// Domain extent along x and y (m).
+    pub size: [f64; 2],
+    /// Lower-left corner (m).
+    #[serde(default)]
+    pub origin: [f64; 2],
+}
+
+/// Time control.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct TimeSpec {
+    /// Model end time (s).
+    pub end: f64,
+    /// Courant number of the CFL condition (0, 1).
+    #[serde(default = "default_cfl")]
+    pub cfl: f64,
+    /// Largest allowed ratio dt_new/dt_old.
+    #[serde(default = "default_growth")]
+    pub growth: f64,
+    /// First time step (s); default: the CFL estimate times 0.1.
+    pub dt_initial: Option<f64>,
+    /// Largest time step (s).
+    pub dt_max: Option<f64>,
+    /// Smallest tolerated time step (s); the run stops with an error below it.
+    #[serde(default = "default_dt_floor")]
+    pub dt_min: f64,
+    /// Stop after this many cycles even if `end` is not reached.
+    pub max_cycles: Option<u64>,
+}
+
+fn default_cfl() -> f64 {
+    0.4
+}
+fn default_growth() -> f64 {
+    1.1
+}
+fn default_dt_floor() -> f64 {
+    1e-30
+}
+
+/// Numerical parameters of the hydro scheme (PHYSICS.md §1.4).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Numerics {
+    /// Linear artificial viscosity coefficient c1 (iSALE `AVIS`).
+    #[serde(default = "default_avis")]
+    pub viscosity_linear: f64,
+    /// Quadratic artificial viscosity coefficient c2 (iSALE `AVIS2`).
+    #[serde(default = "default_avis2")]
+    pub viscosity_quadratic: f64,
+    /// Anti-hourglass (Flanagan–Belytschko viscosity) coefficient; 0 switches the stage off.
+    #[serde(default)]
+    pub hourglass: f64,
+    /// Sub-samples per cell and axis used to average initial regions into cells.
+    #[serde(default = "default_subsamples")]
+    pub init_subsamples: u32,
+    /// Axis of the first remap sweep on the first cycle, `"x"` or `"y"`; the order
+    /// alternates every cycle. Swap it when transposing a scene.
+    #[serde(default = "default_sweep")]
+    pub first_sweep: String,
+    /// Return the kinetic energy the momentum remap dissipates to the cells as
+    /// internal energy (DeBar fix), so the remap conserves total energy.
+    #[serde(default = "yes")]
+    pub remap_ke_fix: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+fn default_sweep() -> String {
+    "x".into()
+}
+
+fn default_avis() -> f64 {
+    0.24
+}
+fn default_avis2() -> f64 {
+    1.2
+}
+fn default_subsamples() -> u32 {
+    4
+}
+
+impl Default for Numerics {
+    fn default() -> Self {
+        Self { viscosity_linear: default_avis(), viscosity_quadratic: default_avis2(), hourglass: 0.0, init_subsamples: default_subsamples(), first_sweep: default_sweep(), remap_ke_fix: true }
+    }
+}
+
+/// Boundary condition on each side of the domain.
+#[derive(Clone, Debug, Deserialize, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Boundaries {
+    #[serde(default)]
+    pub x_low: BoundarySpec,
+    #[serde(default)]
+    pub x_high: BoundarySpec,
+    #[serde(default)]
+    pub y_low: BoundarySpec,
+    #[serde(default)]
+    pub y_high: BoundarySpec,
+}
+
+/// A material: a name and its equation of state.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialSpec {
+    pub name: String,
+    pub eos: EosSpec,
+}
+
+/// Equation-of-state parameters, selected by `type`.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
+pub enum EosSpec {
+    /// P = (γ−1)ρe; `cv` in J/kg/K.
+    IdealGas { gamma: f64, #[serde(default = "default_cv_gas")] cv: f64 },
+    /// P = (γ−1)ρe − γP∞; `p_inf` in Pa, `rho_ref` kg/m³, `cv` J/kg/K.
+    StiffenedGas { gamma: f64, p_inf: f64, #[serde(default = "one")] rho_ref: f64, #[serde(default = "default_cv_liquid")] cv: f64 },
+    /// Tillotson; SI units (A, B in Pa; E0, E_iv, E_cv in J/kg).
+    Tillotson {
+        rho0: f64,
+        a: f64,
+        b: f64,
+        bulk_a: f64,
+        bulk_b: f64,
+        e0: f64,
+        alpha: f64,
+        beta: f64,
+        e_iv: f64,
+        e_cv: f64,
+        cv: f64,
+        #[serde(default = "default_t0")]
+        t0: f64,
+    },
+    /// Mie–Grüneisen with linear Us–up reference: ρ0 (kg/m³), C0 (m/s), s, Γ0, c_v (J/kg/K), T0 (K).
+    MieGruneisen { rho0: f64, c0: f64, s: f64, gamma0: f64, cv: f64, #[serde(default = "default_t0")] t0: f64 },
+}
+
+fn default_cv_gas() -> f64 {
+    718.0
+}
+fn default_cv_liquid() -> f64 {
+    4186.0
+}
+fn default_t0() -> f64 {
+    298.0
+}
+fn one() -> f64 {
+    1.0
+}
+
+/// The initial state: a background filling the domain, then regions painted over it
+/// in file order (a later region takes precedence where regions overlap).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSpec {
+    /// Background state.
+    pub background: StateSpec,
+    /// Regions painted over the background, later ones on top.
+    #[serde(default)]
+    pub regions: Vec<RegionSpec>,
+    /// Energy deposits (blast sources), added after the regions.
+    #[serde(default)]
+    pub energy_deposits: Vec<EnergyDeposit>,
+}
+
+/// Thermodynamic state and velocity of a region; give `pressure` or `internal_energy`.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct StateSpec {
+    /// Material name (one of `[[materials]]`).
+    pub material: String,
+    /// Density (kg/m³).
+    pub density: f64,
+    /// Pressure (Pa).
+    pub pressure: Option<f64>,
+    /// Specific internal energy (J/kg).
+    pub internal_energy: Option<f64>,
+    /// Uniform velocity (m/s).
+    #[serde(default)]
+    pub velocity: [f64; 2],
+    /// Radial velocity field u = speed · (x − centre)/|x − centre| (m/s), e.g. Noh's
+    /// implosion with a negative speed; replaces `velocity` when set.
+    pub radial_velocity: Option<RadialVelocity>,
+}
+
+/// A radial velocity field.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RadialVelocity {
+    /// Centre (m).
+    pub centre: [f64; 2],
+    /// Radial speed (m/s); negative points inwards.
+    pub speed: f64,
+}
+
+/// A region: exactly one shape and the state inside it.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct RegionSpec {
+    /// Axis-aligned rectangle.
+    pub rect: Option<Rect>,
+    /// Half-plane n·x ≤ offset.
+    pub half_plane: Option<HalfPlane>,
+    /// Disk.
+    pub disk: Option<Disk>,
+    /// State inside the shape.
+    pub state: StateSpec,
+}
+
+/// Rectangle `x[0] ≤ x ≤ x[1]`, `y[0] ≤ y ≤ y[1]` (m).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Rect {
+    pub x: [f64; 2],
+    pub y: [f64; 2],
+}
+
+/// Half-plane of points with `normal · x ≤ offset` (normal need not be unit; m).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct HalfPlane {
+    pub normal: [f64; 2],
+    pub offset: f64,
+}
+
+/// Disk of `radius` about `centre` (m).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Disk {
+    pub centre: [f64; 2],
+    pub radius: f64,
+}
+
+/// Energy added as internal energy to the cells whose centres lie within `radius`
+/// of `centre`, shared in proportion to mass; if none, to the nearest cell.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct EnergyDeposit {
+    /// Energy per unit depth (J/m) deposited inside the domain.
+    pub energy: f64,
+    /// Centre (m).
+    pub centre: [f64; 2],
+    /// Radius (m); 0 selects the single nearest cell.
+    #[serde(default)]
+    pub radius: f64,
+}
+
+/// What the run writes.
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct OutputSpec {
+    /// Model times (s) of field snapshots; the initial state and the end are always written.
+    #[serde(default)]
+    pub times: Vec<f64>,
+    /// Write a snapshot every this many seconds of model time, in addition to `times`.
+    pub interval: Option<f64>,
+    /// Record conservation diagnostics every this many cycles (1 = every cycle).
+    #[serde(default = "one_u64")]
+    pub diagnostics_every: u64,
+}
+
+fn one_u64() -> u64 {
+    1
+}
+
+impl Default for OutputSpec {
+    fn default() -> Self {
+        Self { times: Vec::new(), interval: None, diagnostics_every: 1 }
+    }
+}
+
+pub use validate::validate;

@@ -1,0 +1,214 @@
+//! Range and consistency checks of a parsed scene. Errors are `(key path, message)`.
+
+use super::{BoundaryKind, EosSpec, Scene, StateSpec};
+
+type Check = Result<(), (String, String)>;
+
+/// Largest grid accepted (cells); refused before anything is allocated.
+pub const MAX_CELLS: u64 = 200_000_000;
+
+fn fail<T>(key: impl Into<String>, msg: impl Into<String>) -> Result<T, (String, String)> {
+    Err((key.into(), msg.into()))
+}
+
+fn positive(key: &str, v: f64) -> Check {
+    if v.is_finite() && v > 0.0 { Ok(()) } else { fail(key, format!("value {v} must be a positive finite number")) }
+}
+
+fn non_negative(key: &str, v: f64) -> Check {
+    if v.is_finite() && v >= 0.0 { Ok(()) } else { fail(key, format!("value {v} must be a finite number ≥ 0")) }
+}
+
+fn finite(key: &str, v: &[f64]) -> Check {
+    match v.iter().find(|x| !x.is_finite()) {
+        Some(x) => fail(key, format!("value {x} must be finite")),
+        None => Ok(()),
+    }
+}
+
+/// Checks everything a scene must satisfy before set-up.
+pub fn validate(s: &Scene) -> Check {
+    let [nx, ny] = s.grid.cells;
+    if nx == 0 || ny == 0 {
+        return fail("grid.cells", format!("value [{nx}, {ny}]: the grid is empty; each count must be ≥ 1"));
+    }
+    if nx.saturating_mul(ny) > MAX_CELLS {
+        return fail("grid.cells", format!("value [{nx}, {ny}] asks for {} cells; at most {MAX_CELLS} are allowed", nx.saturating_mul(ny)));
+    }
+    positive("grid.size.0", s.grid.size[0])?;
+    positive("grid.size.1", s.grid.size[1])?;
+    finite("grid.origin", &s.grid.origin)?;
+
+    let t = &s.time;
+    positive("time.end", t.end)?;
+    if !(t.cfl > 0.0 && t.cfl < 1.0) {
+        return fail("time.cfl", format!("value {} must lie in (0, 1)", t.cfl));
+    }
+    if !(t.growth.is_finite() && t.growth >= 1.0) {
+        return fail("time.growth", format!("value {} must be ≥ 1", t.growth));
+    }
+    if let Some(v) = t.dt_initial {
+        positive("time.dt_initial", v)?;
+    }
+    if let Some(v) = t.dt_max {
+        positive("time.dt_max", v)?;
+    }
+    non_negative("time.dt_min", t.dt_min)?;
+
+    let n = &s.numerics;
+    non_negative("numerics.viscosity_linear", n.viscosity_linear)?;
+    non_negative("numerics.viscosity_quadratic", n.viscosity_quadratic)?;
+    non_negative("numerics.hourglass", n.hourglass)?;
+    if !(1..=64).contains(&n.init_subsamples) {
+        return fail("numerics.init_subsamples", format!("value {} must lie in 1..=64", n.init_subsamples));
+    }
+
+    if n.first_sweep != "x" && n.first_sweep != "y" {
+        return fail("numerics.first_sweep", format!("value \"{}\" must be \"x\" or \"y\"", n.first_sweep));
+    }
+
+    let b = &s.boundary;
+    for (axis, lo, hi) in [("x", b.x_low.0, b.x_high.0), ("y", b.y_low.0, b.y_high.0)] {
+        let (pl, ph) = (lo == BoundaryKind::Periodic, hi == BoundaryKind::Periodic);
+        if pl != ph {
+            return fail(format!("boundary.{axis}_{}", if pl { "high" } else { "low" }), format!("boundary.{axis}_low and boundary.{axis}_high must both be \"periodic\" or neither"));
+        }
+        for (side, k) in [("low", lo), ("high", hi)] {
+            if let BoundaryKind::Velocity(v) = k {
+                finite(&format!("boundary.{axis}_{side}.velocity"), &[v])?;
+            }
+        }
+    }
+
+    if s.materials.is_empty() {
+        return fail("materials", "at least one [[materials]] entry is needed");
+    }
+    for (i, m) in s.materials.iter().enumerate() {
+        let key = format!("materials.{i}");
+        if m.name.trim().is_empty() {
+            return fail(format!("{key}.name"), "a material needs a non-empty name");
+        }
+        if s.materials[..i].iter().any(|o| o.name == m.name) {
+            return fail(format!("{key}.name"), format!("value \"{}\" is used by two materials; names must be unique", m.name));
+        }
+        validate_eos(&format!("{key}.eos"), &m.eos)?;
+    }
+
+    let names: Vec<&str> = s.materials.iter().map(|m| m.name.as_str()).collect();
+    validate_state("initial.background", &s.initial.background, &names)?;
+    for (i, r) in s.initial.regions.iter().enumerate() {
+        let key = format!("initial.regions.{i}");
+        let shapes = [r.rect.is_some(), r.half_plane.is_some(), r.disk.is_some()].iter().filter(|x| **x).count();
+        if shapes != 1 {
+            return fail(key, format!("a region needs exactly one shape of `rect`, `half_plane`, `disk`; {shapes} given"));
+        }
+        if let Some(rc) = &r.rect {
+            finite(&format!("{key}.rect.x"), &rc.x)?;
+            finite(&format!("{key}.rect.y"), &rc.y)?;
+            if rc.x[0] >= rc.x[1] || rc.y[0] >= rc.y[1] {
+                return fail(format!("{key}.rect"), format!("x = {:?}, y = {:?}: each range needs low < high", rc.x, rc.y));
+            }
+        }
+        if let Some(h) = &r.half_plane {
+            finite(&format!("{key}.half_plane.normal"), &h.normal)?;
+            finite(&format!("{key}.half_plane.offset"), &[h.offset])?;
+            if h.normal == [0.0, 0.0] {
+                return fail(format!("{key}.half_plane.normal"), "value [0, 0]: the normal must be non-zero");
+            }
+        }
+        if let Some(d) = &r.disk {
+            finite(&format!("{key}.disk.centre"), &d.centre)?;
+            positive(&format!("{key}.disk.radius"), d.radius)?;
+        }
+        validate_state(&format!("{key}.state"), &r.state, &names)?;
+        if r.state.material != s.initial.background.material {
+            return fail(
+                format!("{key}.state.material"),
+                format!(
+                    "value \"{}\": this version runs one material per scene (the background's \"{}\"); mixed-material cells are not implemented yet",
+                    r.state.material, s.initial.background.material
+                ),
+            );
+        }
+    }
+    for (i, d) in s.initial.energy_deposits.iter().enumerate() {
+        let key = format!("initial.energy_deposits.{i}");
+        non_negative(&format!("{key}.energy"), d.energy)?;
+        non_negative(&format!("{key}.radius"), d.radius)?;
+        finite(&format!("{key}.centre"), &d.centre)?;
+    }
+
+    let o = &s.output;
+    for (i, &tt) in o.times.iter().enumerate() {
+        if !(tt.is_finite() && tt >= 0.0 && tt <= t.end) {
+            return fail(format!("output.times.{i}"), format!("value {tt} must lie in [0, time.end = {}]", t.end));
+        }
+    }
+    if let Some(v) = o.interval {
+        positive("output.interval", v)?;
+    }
+    if o.diagnostics_every == 0 {
+        return fail("output.diagnostics_every", "value 0 must be ≥ 1");
+    }
+    Ok(())
+}
+
+fn validate_state(key: &str, st: &StateSpec, names: &[&str]) -> Check {
+    if !names.contains(&st.material.as_str()) {
+        return fail(format!("{key}.material"), format!("value \"{}\" is not a material; defined: {}", st.material, names.join(", ")));
+    }
+    positive(&format!("{key}.density"), st.density)?;
+    match (st.pressure, st.internal_energy) {
+        (Some(p), None) => finite(&format!("{key}.pressure"), &[p])?,
+        (None, Some(e)) => finite(&format!("{key}.internal_energy"), &[e])?,
+        (Some(_), Some(_)) => return fail(key, "give `pressure` or `internal_energy`, not both"),
+        (None, None) => return fail(key, "give `pressure` (Pa) or `internal_energy` (J/kg)"),
+    }
+    finite(&format!("{key}.velocity"), &st.velocity)?;
+    if let Some(r) = &st.radial_velocity {
+        finite(&format!("{key}.radial_velocity.centre"), &r.centre)?;
+        finite(&format!("{key}.radial_velocity.speed"), &[r.speed])?;
+        if st.velocity != [0.0, 0.0] {
+            return fail(key, "give `velocity` or `radial_velocity`, not both");
+        }
+    }
+    Ok(())
+}
+
+fn validate_eos(key: &str, e: &EosSpec) -> Check {
+    match e {
+        EosSpec::IdealGas { gamma, cv } => {
+            if !(gamma.is_finite() && *gamma > 1.0) {
+                return fail(format!("{key}.gamma"), format!("value {gamma} must be > 1"));
+            }
+            positive(&format!("{key}.cv"), *cv)
+        }
+        EosSpec::StiffenedGas { gamma, p_inf, rho_ref, cv } => {
+            if !(gamma.is_finite() && *gamma > 1.0) {
+                return fail(format!("{key}.gamma"), format!("value {gamma} must be > 1"));
+            }
+            non_negative(&format!("{key}.p_inf"), *p_inf)?;
+            positive(&format!("{key}.rho_ref"), *rho_ref)?;
+            positive(&format!("{key}.cv"), *cv)
+        }
+        EosSpec::Tillotson { rho0, a, b, bulk_a, bulk_b, e0, alpha, beta, e_iv, e_cv, cv, t0 } => {
+            for (k, v) in [("rho0", rho0), ("bulk_a", bulk_a), ("e0", e0), ("cv", cv), ("t0", t0)] {
+                positive(&format!("{key}.{k}"), *v)?;
+            }
+            for (k, v) in [("a", a), ("b", b), ("bulk_b", bulk_b), ("alpha", alpha), ("beta", beta), ("e_iv", e_iv)] {
+                non_negative(&format!("{key}.{k}"), *v)?;
+            }
+            if !(e_cv > e_iv) {
+                return fail(format!("{key}.e_cv"), format!("value {e_cv} must exceed e_iv = {e_iv}"));
+            }
+            Ok(())
+        }
+        EosSpec::MieGruneisen { rho0, c0, s, gamma0, cv, t0 } => {
+            for (k, v) in [("rho0", rho0), ("c0", c0), ("cv", cv), ("t0", t0)] {
+                positive(&format!("{key}.{k}"), *v)?;
+            }
+            non_negative(&format!("{key}.s"), *s)?;
+            non_negative(&format!("{key}.gamma0"), *gamma0)
+        }
+    }
+}

@@ -1,0 +1,39 @@
+//! Stage `accelerate`: node velocities from the corner forces of −(P + q) I
+//! (PHYSICS.md §1.4). A rectangle under pressure P pushes each of its corners
+//! outwards with (Δy/2, Δx/2)·P; a node gathers the forces of its four cells, so
+//! the loop is race-free. The nodal mass is a quarter of each cell's mass.
+
+use super::kernel::par_fill2;
+use crate::grid::Grid;
+
+/// u¹ = u⁰ + Δt F / M on nodes `0..=nx × 0..=ny`; `kh` adds anti-hourglass forces.
+#[allow(clippy::too_many_arguments)]
+pub fn accelerate(
+    g: &Grid,
+    dt: f64,
+    rho0: &[f64],
+    p: &[f64],
+    q: &[f64],
+    kh: Option<(&[f64], &[f64])>,
+    u0: &[f64],
+    v0: &[f64],
+    u1: &mut [f64],
+    v1: &mut [f64],
+) {
+    let s = g.stride();
+    let vol = g.cell_volume();
+    let (hx, hy) = (0.5 * g.dy, 0.5 * g.dx);
+    par_fill2(g, u1, v1, (0, g.nx as isize), (0, g.ny as isize), |k, _, _| {
+        let (sw, se, nw, ne) = (k - s - 1, k - s, k - 1, k);
+        let m = 0.25 * vol * ((rho0[sw] + rho0[se]) + (rho0[nw] + rho0[ne]));
+        let ps = |c: usize| p[c] + q[c];
+        let mut fx = hx * ((ps(sw) + ps(nw)) - (ps(se) + ps(ne)));
+        let mut fy = hy * ((ps(sw) + ps(se)) - (ps(nw) + ps(ne)));
+        if let Some((kx, ky)) = kh {
+            // Node is ll (Γ=+1) of ne, lr (−1) of nw, ur (+1) of sw, ul (−1) of se.
+            fx += (kx[nw] + kx[se]) - (kx[ne] + kx[sw]);
+            fy += (ky[nw] + ky[se]) - (ky[ne] + ky[sw]);
+        }
+        if m > 0.0 { (u0[k] + dt * fx / m, v0[k] + dt * fy / m) } else { (0.0, 0.0) }
+    });
+}

@@ -1,0 +1,91 @@
+//! Stage `advec_mom`: one directional sweep of the remap of node momentum on the
+//! dual (node-centred) cells. Dual-face mass fluxes are averages of the four
+//! neighbouring cell-face mass fluxes of the same sweep; the node mass before the
+//! sweep follows from the one after it and those fluxes, so Σ M u is conserved to
+//! round-off. Velocities take the same MC-limited donor reconstruction as cells.
+//!
+//! Kinetic energy: the momentum remap dissipates KE (at a shock by a finite amount
+//! per unit time, whatever the resolution). With `ke_fix` the loss is measured per
+//! node against a conservative advection of KE with the same face values, and
+//! returned to the four surrounding cells as internal energy (the DeBar fix,
+//! DeBar 1974; Benson 1992 §4.5), so total energy is conserved by the remap too.
+
+use super::advec_cell::{extents, spans};
+use super::kernel::{mc_slope, par_fill, par_fill2};
+use super::{Direction, Workspace};
+use crate::grid::Grid;
+
+/// Advects both velocity components along `dir`.
+#[allow(clippy::too_many_arguments)]
+pub fn advec_mom(g: &Grid, dir: Direction, ke_fix: bool, rho1: &[f64], e1: &mut [f64], xvel: &mut Vec<f64>, yvel: &mut Vec<f64>, ws: &mut Workspace) {
+    let s = g.stride();
+    let d = dir.offset(g);
+    let a = match dir {
+        Direction::X => s as isize,
+        Direction::Y => 1,
+    };
+    let (na, nc) = extents(g, dir);
+    let (mf, post) = (&ws.mass_flux, &ws.post_vol);
+
+    // Mass flux through the dual face between node k and node k + d.
+    let (ir, jr) = spans(dir, (-1, na), (0, nc));
+    par_fill(g, &mut ws.node_flux, ir, jr, |k, _, _| {
+        let k = k as isize;
+        let at = |o: isize| mf[(k + o) as usize];
+        0.25 * ((at(-a) + at(0)) + (at(d - a) + at(d)))
+    });
+    let (ir, jr) = spans(dir, (-1, na + 1), (0, nc));
+    par_fill(g, &mut ws.node_mass_post, ir, jr, |k, _, _| {
+        let m = |c: usize| rho1[c] * post[c];
+        0.25 * ((m(k - s - 1) + m(k - s)) + (m(k - 1) + m(k)))
+    });
+    let (nf, mpost) = (&ws.node_flux, &ws.node_mass_post);
+    let du = d as usize;
+    let (ir, jr) = spans(dir, (0, na), (0, nc));
+    par_fill(g, &mut ws.node_mass_pre, ir, jr, |k, _, _| mpost[k] - nf[k - du] + nf[k]);
+
+    for (n, vel) in [xvel, yvel].into_iter().enumerate() {
+        let v = &*vel;
+        let (ir, jr) = spans(dir, (-1, na), (0, nc));
+        par_fill2(g, &mut ws.mom_flux, &mut ws.ke_flux, ir, jr, |k, _, _| {
+            let flux = nf[k];
+            let ki = k as isize;
+            let (dn, up, dw) = if flux >= 0.0 { (ki, ki - d, ki + d) } else { (ki + d, ki + 2 * d, ki) };
+            let (dn, up, dw) = (dn as usize, up as usize, dw as usize);
+            let sigma = if mpost[dn] > 0.0 { (flux.abs() / mpost[dn]).min(1.0) } else { 1.0 };
+            let face = v[dn] + 0.5 * (1.0 - sigma) * mc_slope(v[up], v[dn], v[dw]);
+            (flux * face, 0.5 * flux * face * face)
+        });
+        let (mom, kef, mpre) = (&ws.mom_flux, &ws.ke_flux, &ws.node_mass_pre);
+        let (ir, jr) = spans(dir, (0, na), (0, nc));
+        par_fill2(g, &mut ws.node_new, &mut ws.ke_loss_component, ir, jr, |k, _, _| {
+            if mpost[k] <= 0.0 {
+                return (0.0, 0.0);
+            }
+            let new = (v[k] * mpre[k] + mom[k - du] - mom[k]) / mpost[k];
+            let ke_conservative = 0.5 * mpre[k] * v[k] * v[k] + kef[k - du] - kef[k];
+            (new, ke_conservative - 0.5 * mpost[k] * new * new)
+        });
+        std::mem::swap(vel, &mut ws.node_new);
+        if n == 0 {
+            std::mem::swap(&mut ws.ke_loss, &mut ws.ke_loss_component);
+        } else {
+            for (a, b) in ws.ke_loss.iter_mut().zip(&ws.ke_loss_component) {
+                *a += b;
+            }
+        }
+    }
+    if ke_fix {
+        heat_cells(g, rho1, post, &ws.ke_loss, e1);
+    }
+}
+
+/// Shares each node's KE loss (J/m) equally among its four cells as internal energy.
+fn heat_cells(g: &Grid, rho1: &[f64], post: &[f64], loss: &[f64], e1: &mut [f64]) {
+    let s = g.stride();
+    let (nx, ny) = (g.nx as isize - 1, g.ny as isize - 1);
+    crate::hydro::kernel::par_update(g, e1, (0, nx), (0, ny), |k, e| {
+        let m = rho1[k] * post[k];
+        if m > 0.0 { e + 0.25 * ((loss[k] + loss[k + 1]) + (loss[k + s] + loss[k + s + 1])) / m } else { e }
+    });
+}

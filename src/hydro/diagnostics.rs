@@ -1,0 +1,63 @@
+//! Stage `diagnostics`: conserved totals per unit depth — mass (kg/m), momentum
+//! (kg/s), internal and kinetic energy (J/m). Node masses count interior cells only,
+//! so a wall node carries half a dual cell and totals are not double counted.
+//! Sums are ordered by rows, so they are the same bits for any thread count.
+
+use super::kernel::ordered_sum;
+use crate::grid::Grid;
+
+/// Totals at one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Totals {
+    pub mass: f64,
+    pub momentum_x: f64,
+    pub momentum_y: f64,
+    pub internal_energy: f64,
+    pub kinetic_energy: f64,
+}
+
+impl Totals {
+    pub fn total_energy(&self) -> f64 {
+        self.internal_energy + self.kinetic_energy
+    }
+}
+
+/// Mass and internal energy of the cells.
+pub fn cell_totals(g: &Grid, rho: &[f64], e: &[f64]) -> (f64, f64) {
+    let vol = g.cell_volume();
+    let [m, ie] = ordered_sum(g, (0, g.nx as isize - 1), (0, g.ny as isize - 1), |k, _, _| [rho[k] * vol, rho[k] * e[k] * vol]);
+    (m, ie)
+}
+
+/// Momentum and kinetic energy of the nodes, node masses from `rho`.
+pub fn node_totals(g: &Grid, rho: &[f64], u: &[f64], v: &[f64]) -> (f64, f64, f64) {
+    let s = g.stride();
+    let (nx, ny) = (g.nx as isize, g.ny as isize);
+    let q = 0.25 * g.cell_volume();
+    let [px, py, ke] = ordered_sum(g, (0, nx), (0, ny), |k, i, j| {
+        let (w, e, so, n) = (i > 0, i < nx, j > 0, j < ny);
+        let mut m = 0.0;
+        if w && so {
+            m += rho[k - s - 1];
+        }
+        if e && so {
+            m += rho[k - s];
+        }
+        if w && n {
+            m += rho[k - 1];
+        }
+        if e && n {
+            m += rho[k];
+        }
+        m *= q;
+        [m * u[k], m * v[k], 0.5 * m * (u[k] * u[k] + v[k] * v[k])]
+    });
+    (px, py, ke)
+}
+
+/// All totals of a state.
+pub fn totals(g: &Grid, rho: &[f64], e: &[f64], u: &[f64], v: &[f64]) -> Totals {
+    let (mass, internal_energy) = cell_totals(g, rho, e);
+    let (momentum_x, momentum_y, kinetic_energy) = node_totals(g, rho, u, v);
+    Totals { mass, momentum_x, momentum_y, internal_energy, kinetic_energy }
+}

@@ -1,0 +1,112 @@
+//! Row-parallel loops shared by the stages. Each writes one or two padded arrays
+//! over an inclusive (i, j) range; rows go to rayon, so every value is computed by
+//! exactly one thread and results do not depend on the thread count.
+
+use crate::grid::{GHOST, Grid};
+use rayon::prelude::*;
+
+/// Inclusive index range.
+pub type Span = (isize, isize);
+
+const G: isize = GHOST as isize;
+
+/// `out[idx] = f(idx, i, j)` over `ir × jr`.
+pub fn par_fill(g: &Grid, out: &mut [f64], ir: Span, jr: Span, f: impl Fn(usize, isize, isize) -> f64 + Sync) {
+    let s = g.stride();
+    out.par_chunks_mut(s).enumerate().for_each(|(r, row)| {
+        let j = Grid::row_of(r);
+        if j < jr.0 || j > jr.1 {
+            return;
+        }
+        let base = r * s;
+        for i in ir.0..=ir.1 {
+            let k = (i + G) as usize;
+            row[k] = f(base + k, i, j);
+        }
+    });
+}
+
+/// `(a[idx], b[idx]) = f(idx, i, j)` over `ir × jr`.
+pub fn par_fill2(g: &Grid, a: &mut [f64], b: &mut [f64], ir: Span, jr: Span, f: impl Fn(usize, isize, isize) -> (f64, f64) + Sync) {
+    let s = g.stride();
+    a.par_chunks_mut(s).zip(b.par_chunks_mut(s)).enumerate().for_each(|(r, (ra, rb))| {
+        let j = Grid::row_of(r);
+        if j < jr.0 || j > jr.1 {
+            return;
+        }
+        let base = r * s;
+        for i in ir.0..=ir.1 {
+            let k = (i + G) as usize;
+            let (x, y) = f(base + k, i, j);
+            ra[k] = x;
+            rb[k] = y;
+        }
+    });
+}
+
+/// `out[idx] = f(idx, out[idx])` over `ir × jr` (in-place update).
+pub fn par_update(g: &Grid, out: &mut [f64], ir: Span, jr: Span, f: impl Fn(usize, f64) -> f64 + Sync) {
+    let s = g.stride();
+    out.par_chunks_mut(s).enumerate().for_each(|(r, row)| {
+        let j = Grid::row_of(r);
+        if j < jr.0 || j > jr.1 {
+            return;
+        }
+        let base = r * s;
+        for i in ir.0..=ir.1 {
+            let k = (i + G) as usize;
+            row[k] = f(base + k, row[k]);
+        }
+    });
+}
+
+/// Sum over rows of per-row sums, in row order, so the result is the same bits for
+/// any thread count. `f(idx, i, j)` returns `N` summands.
+pub fn ordered_sum<const N: usize>(g: &Grid, ir: Span, jr: Span, f: impl Fn(usize, isize, isize) -> [f64; N] + Sync) -> [f64; N] {
+    let rows: Vec<[f64; N]> = (jr.0..=jr.1)
+        .into_par_iter()
+        .map(|j| {
+            let mut acc = [0.0; N];
+            for i in ir.0..=ir.1 {
+                let v = f(g.idx(i, j), i, j);
+                for n in 0..N {
+                    acc[n] += v[n];
+                }
+            }
+            acc
+        })
+        .collect();
+    let mut total = [0.0; N];
+    for r in rows {
+        for n in 0..N {
+            total[n] += r[n];
+        }
+    }
+    total
+}
+
+/// Monotonised-central limited slope (van Leer 1977) of a donor value between its
+/// upwind and downwind neighbours, in units of one cell difference.
+#[inline(always)]
+pub fn mc_slope(up: f64, donor: f64, down: f64) -> f64 {
+    let a = donor - up;
+    let b = down - donor;
+    if a * b <= 0.0 {
+        return 0.0;
+    }
+    let m = (2.0 * a.abs()).min(2.0 * b.abs()).min(0.5 * (a + b).abs());
+    m.copysign(b)
+}
+
+/// Superbee limited slope (Roe 1985): the most compressive TVD limiter. Used for the
+/// density of the cell remap, where it keeps contacts sharp; smooth fields use MC.
+#[inline(always)]
+pub fn superbee_slope(up: f64, donor: f64, down: f64) -> f64 {
+    let a = donor - up;
+    let b = down - donor;
+    if a * b <= 0.0 {
+        return 0.0;
+    }
+    let (x, y) = (a.abs(), b.abs());
+    (2.0 * x).min(y).max(x.min(2.0 * y)).copysign(b)
+}

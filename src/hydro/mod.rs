@@ -1,0 +1,398 @@
+//! The SALE-type Lagrangian-remap solver. A cycle is a short list of named stages,
+//! built once from the scene so that a scene pays only for the physics it uses:
+//!
+//! ```text
+//! eos → viscosity → timestep → pdv_predict → eos(predicted) → [hourglass] → accelerate
+//!     → flux_calc → pdv_correct → advec_cell(x|y) → advec_mom(x|y) → advec_cell(y|x)
+//!     → advec_mom(y|x) → reset_field → [diagnostics]
+//! ```
+//! Each stage lives in its own file and does one physical thing.
+
+mod accelerate;
+mod advec_cell;
+mod advec_mom;
+pub mod diagnostics;
+mod eos_update;
+mod flux_calc;
+mod hourglass;
+pub mod kernel;
+mod pdv;
+mod timestep;
+mod viscosity;
+
+pub use diagnostics::Totals;
+
+use crate::bvals::{Boundaries, Component};
+use crate::eos::Eos;
+use crate::grid::Grid;
+use crate::state::State;
+
+/// Sweep direction of the split remap.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Direction {
+    X,
+    Y,
+}
+
+impl Direction {
+    /// Flat index offset of the next cell along this direction.
+    pub fn offset(self, g: &Grid) -> isize {
+        match self {
+            Direction::X => 1,
+            Direction::Y => g.stride() as isize,
+        }
+    }
+}
+
+/// Scratch arrays owned by the solver, allocated once (no allocation in the cycle).
+pub struct Workspace {
+    pub vol_flux_x: Vec<f64>,
+    pub vol_flux_y: Vec<f64>,
+    pub mass_flux: Vec<f64>,
+    pub ener_flux: Vec<f64>,
+    pub pre_vol: Vec<f64>,
+    pub post_vol: Vec<f64>,
+    pub cell_a: Vec<f64>,
+    pub cell_b: Vec<f64>,
+    pub node_flux: Vec<f64>,
+    pub node_mass_post: Vec<f64>,
+    pub node_mass_pre: Vec<f64>,
+    pub mom_flux: Vec<f64>,
+    pub node_new: Vec<f64>,
+    pub kh_x: Vec<f64>,
+    pub kh_y: Vec<f64>,
+    pub hg_work: Vec<f64>,
+    pub ke_flux: Vec<f64>,
+    pub ke_loss: Vec<f64>,
+    pub ke_loss_component: Vec<f64>,
+}
+
+impl Workspace {
+    /// Number of padded arrays the workspace holds (for the bytes-per-cell report).
+    pub const ARRAYS: usize = 19;
+
+    pub fn new(g: &Grid, hourglass: bool) -> Self {
+        let n = g.len();
+        let z = || vec![0.0; n];
+        let opt = || if hourglass { vec![0.0; n] } else { Vec::new() };
+        Self {
+            vol_flux_x: z(),
+            vol_flux_y: z(),
+            mass_flux: z(),
+            ener_flux: z(),
+            pre_vol: z(),
+            post_vol: z(),
+            cell_a: z(),
+            cell_b: z(),
+            node_flux: z(),
+            node_mass_post: z(),
+            node_mass_pre: z(),
+            mom_flux: z(),
+            node_new: z(),
+            kh_x: opt(),
+            kh_y: opt(),
+            hg_work: opt(),
+            ke_flux: z(),
+            ke_loss: z(),
+            ke_loss_component: z(),
+        }
+    }
+}
+
+/// Numerical parameters of the cycle.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Params {
+    /// Courant number.
+    pub cfl: f64,
+    /// Largest dt_new/dt_old.
+    pub growth: f64,
+    /// First time step (s), if given.
+    pub dt_initial: Option<f64>,
+    /// Largest time step (s).
+    pub dt_max: f64,
+    /// Time step floor (s): below it the run stops with an error.
+    pub dt_min: f64,
+    /// Linear viscosity coefficient c1.
+    pub viscosity_linear: f64,
+    /// Quadratic viscosity coefficient c2.
+    pub viscosity_quadratic: f64,
+    /// Anti-hourglass coefficient (0 = off).
+    pub hourglass: f64,
+    /// Direction of the first remap sweep on odd cycles (alternates each cycle).
+    pub first_sweep: Direction,
+    /// Return the kinetic energy the momentum remap dissipates to the cells as heat.
+    pub remap_ke_fix: bool,
+}
+
+/// The stages a cycle can contain, in cycle order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    Eos,
+    Viscosity,
+    Timestep,
+    PdvPredict,
+    Hourglass,
+    Accelerate,
+    FluxCalc,
+    PdvCorrect,
+    AdvecCell,
+    AdvecMom,
+    ResetField,
+}
+
+impl Stage {
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Eos => "eos",
+            Stage::Viscosity => "viscosity",
+            Stage::Timestep => "timestep",
+            Stage::PdvPredict => "pdv_predict",
+            Stage::Hourglass => "hourglass",
+            Stage::Accelerate => "accelerate",
+            Stage::FluxCalc => "flux_calc",
+            Stage::PdvCorrect => "pdv_correct",
+            Stage::AdvecCell => "advec_cell",
+            Stage::AdvecMom => "advec_mom",
+            Stage::ResetField => "reset_field",
+        }
+    }
+}
+
+/// Why a cycle could not be completed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SolverError {
+    /// The time step fell below the floor (s), at the named cell.
+    TimestepCollapse { dt: f64, floor: f64, cell: (isize, isize), time: f64, cycle: u64 },
+    /// A non-finite state was found (NaN or infinity) near the named cell.
+    NonFinite { cell: (isize, isize), time: f64, cycle: u64 },
+}
+
+impl std::fmt::Display for SolverError {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        match self {
+            SolverError::TimestepCollapse { dt, floor, cell, time, cycle } => write!(
+                f,
+                "time step {dt:.3e} s fell below the floor time.dt_min = {floor:.3e} s at cell {cell:?} (cycle {cycle}, t = {time:.6e} s)"
+            ),
+            SolverError::NonFinite { cell, time, cycle } => {
+                write!(f, "non-finite state (NaN or infinity) at cell {cell:?} (cycle {cycle}, t = {time:.6e} s)")
+            }
+        }
+    }
+}
+
+impl std::error::Error for SolverError {}
+
+/// What one cycle did.
+#[derive(Clone, Copy, Debug)]
+pub struct CycleInfo {
+    pub dt: f64,
+    /// The cell that limited the time step.
+    pub limiting_cell: (isize, isize),
+    /// Kinetic energy (J/m) the remap removed this cycle, if diagnostics were taken.
+    pub remap_ke_loss: Option<f64>,
+}
+
+/// Owns the state and advances it.
+pub struct Solver {
+    pub state: State,
+    pub ws: Workspace,
+    pub eos: Eos,
+    pub bc: Boundaries,
+    pub params: Params,
+    stages: Vec<Stage>,
+}
+
+impl Solver {
+    /// Builds the stage list from the parameters and fills all halos.
+    pub fn new(mut state: State, eos: Eos, bc: Boundaries, params: Params) -> Self {
+        let mut stages = vec![Stage::Eos];
+        if params.viscosity_linear > 0.0 || params.viscosity_quadratic > 0.0 {
+            stages.push(Stage::Viscosity);
+        }
+        stages.extend([Stage::Timestep, Stage::PdvPredict]);
+        if params.hourglass > 0.0 {
+            stages.push(Stage::Hourglass);
+        }
+        stages.extend([Stage::Accelerate, Stage::FluxCalc, Stage::PdvCorrect, Stage::AdvecCell, Stage::AdvecMom, Stage::ResetField]);
+        let ws = Workspace::new(&state.grid, params.hourglass > 0.0);
+        let g = state.grid.clone();
+        bc.fill_cells(&g, &mut state.density0);
+        bc.fill_cells(&g, &mut state.energy0);
+        bc.enforce_walls(&g, &mut state.xvel0, &mut state.yvel0);
+        bc.fill_nodes(&g, &mut state.xvel0, Component::X);
+        bc.fill_nodes(&g, &mut state.yvel0, Component::Y);
+        Self { state, ws, eos, bc, params, stages }
+    }
+
+    /// The stages of a cycle, in order.
+    pub fn stages(&self) -> &[Stage] {
+        &self.stages
+    }
+
+    /// Conserved totals of the current state.
+    pub fn totals(&self) -> Totals {
+        let s = &self.state;
+        diagnostics::totals(&s.grid, &s.density0, &s.energy0, &s.xvel0, &s.yvel0)
+    }
+
+    /// The stable time step of the current state (before growth caps), and its cell.
+    pub fn stable_dt(&mut self) -> (f64, (isize, isize)) {
+        self.stage_eos();
+        let s = &mut self.state;
+        let p = &self.params;
+        let g = &s.grid;
+        if self.stages.contains(&Stage::Viscosity) {
+            viscosity::viscosity(g, p.viscosity_linear, p.viscosity_quadratic, &s.density0, &s.soundspeed, &s.xvel0, &s.yvel0, &mut s.viscosity);
+        }
+        timestep::cfl_limit(g, p.cfl, p.viscosity_linear, p.viscosity_quadratic, &s.soundspeed, &s.xvel0, &s.yvel0)
+    }
+
+    fn stage_eos(&mut self) {
+        let s = &mut self.state;
+        eos_update::eos_update(&s.grid, &self.eos, &s.density0, &s.energy0, &mut s.pressure, &mut s.soundspeed);
+        self.bc.fill_cells(&s.grid, &mut s.pressure);
+        self.bc.fill_cells(&s.grid, &mut s.soundspeed);
+    }
+
+    /// Chooses Δt: CFL limit, growth cap, dt_max, and the clip to `t_stop`.
+    fn choose_dt(&self, limit: f64, t_stop: f64) -> f64 {
+        let s = &self.state;
+        let p = &self.params;
+        let mut dt = limit.min(p.dt_max);
+        dt = if s.cycle == 0 { p.dt_initial.map_or(dt, |d| d.min(dt)) } else { dt.min(p.growth * s.dt) };
+        let remaining = t_stop - s.time;
+        // Land exactly on t_stop, without leaving a sliver step behind.
+        if dt >= remaining {
+            remaining
+        } else if dt > 0.5 * remaining {
+            0.5 * remaining
+        } else {
+            dt
+        }
+    }
+
+    /// Advances one cycle, not past `t_stop`. `diagnose` asks for the remap's
+    /// kinetic-energy loss this cycle.
+    pub fn cycle(&mut self, t_stop: f64, diagnose: bool) -> Result<CycleInfo, SolverError> {
+        let (limit, cell) = self.stable_dt();
+        if !limit.is_finite() && limit != f64::INFINITY || limit.is_nan() {
+            return Err(SolverError::NonFinite { cell, time: self.state.time, cycle: self.state.cycle });
+        }
+        let dt = self.choose_dt(limit, t_stop);
+        if !dt.is_finite() {
+            return Err(SolverError::NonFinite { cell, time: self.state.time, cycle: self.state.cycle });
+        }
+        if dt < self.params.dt_min && dt < t_stop - self.state.time {
+            return Err(SolverError::TimestepCollapse { dt, floor: self.params.dt_min, cell, time: self.state.time, cycle: self.state.cycle });
+        }
+        self.lagrangian_step(dt);
+        let ke_before = diagnose.then(|| {
+            let s = &self.state;
+            diagnostics::node_totals(&s.grid, &s.density0, &s.xvel1, &s.yvel1).2
+        });
+        self.remap();
+        self.reset_field(dt);
+        let remap_ke_loss = ke_before.map(|k| k - self.totals().kinetic_energy);
+        Ok(CycleInfo { dt, limiting_cell: cell, remap_ke_loss })
+    }
+
+    fn lagrangian_step(&mut self, dt: f64) {
+        let p = self.params.clone();
+        let hourglass = self.stages.contains(&Stage::Hourglass);
+        let s = &mut self.state;
+        let g = s.grid.clone();
+        let bc = self.bc;
+        let ws = &mut self.ws;
+
+        pdv::pdv_predict(&g, dt, &s.density0, &s.energy0, &s.pressure, &s.viscosity, &s.xvel0, &s.yvel0, &mut s.density1, &mut s.energy1);
+        eos_update::eos_update(&g, &self.eos, &s.density1, &s.energy1, &mut s.pressure, &mut s.soundspeed);
+        bc.fill_cells(&g, &mut s.pressure);
+        bc.fill_cells(&g, &mut s.viscosity);
+        if hourglass {
+            bc.fill_cells(&g, &mut s.soundspeed);
+            hourglass::hourglass_modes(&g, p.hourglass, &s.density0, &s.soundspeed, &s.xvel0, &s.yvel0, &mut ws.kh_x, &mut ws.kh_y);
+        }
+        let kh = hourglass.then(|| (&ws.kh_x[..], &ws.kh_y[..]));
+        accelerate::accelerate(&g, dt, &s.density0, &s.pressure, &s.viscosity, kh, &s.xvel0, &s.yvel0, &mut s.xvel1, &mut s.yvel1);
+        bc.enforce_walls(&g, &mut s.xvel1, &mut s.yvel1);
+        bc.fill_nodes(&g, &mut s.xvel1, Component::X);
+        bc.fill_nodes(&g, &mut s.yvel1, Component::Y);
+        flux_calc::flux_calc(&g, dt, &s.xvel0, &s.yvel0, &s.xvel1, &s.yvel1, &mut ws.vol_flux_x, &mut ws.vol_flux_y);
+        if hourglass {
+            hourglass::hourglass_work(&g, dt, &ws.kh_x, &ws.kh_y, &s.xvel0, &s.yvel0, &s.xvel1, &s.yvel1, &mut ws.hg_work);
+        }
+        let work = hourglass.then_some(&ws.hg_work[..]);
+        pdv::pdv_correct(&g, &s.density0, &s.energy0, &s.pressure, &s.viscosity, &ws.vol_flux_x, &ws.vol_flux_y, work, &mut s.density1, &mut s.energy1);
+        bc.fill_cells(&g, &mut s.density1);
+        bc.fill_cells(&g, &mut s.energy1);
+    }
+
+    fn remap(&mut self) {
+        let odd = self.state.cycle % 2 == 0; // cycle counts from 0: the first cycle is "odd"
+        let first = match (self.params.first_sweep, odd) {
+            (Direction::X, true) | (Direction::Y, false) => Direction::X,
+            _ => Direction::Y,
+        };
+        let second = if first == Direction::X { Direction::Y } else { Direction::X };
+        for (dir, is_first) in [(first, true), (second, false)] {
+            self.sweep(dir, is_first);
+        }
+    }
+
+    fn sweep(&mut self, dir: Direction, first: bool) {
+        let s = &mut self.state;
+        let g = s.grid.clone();
+        advec_cell::advec_cell(&g, dir, first, &mut s.density1, &mut s.energy1, &mut self.ws);
+        self.bc.fill_cells(&g, &mut s.density1);
+        self.bc.fill_cells(&g, &mut s.energy1);
+        advec_mom::advec_mom(&g, dir, self.params.remap_ke_fix, &s.density1, &mut s.energy1, &mut s.xvel1, &mut s.yvel1, &mut self.ws);
+        if self.params.remap_ke_fix {
+            self.bc.fill_cells(&g, &mut s.energy1);
+        }
+        self.bc.enforce_walls(&g, &mut s.xvel1, &mut s.yvel1);
+        self.bc.fill_nodes(&g, &mut s.xvel1, Component::X);
+        self.bc.fill_nodes(&g, &mut s.yvel1, Component::Y);
+    }
+
+    fn reset_field(&mut self, dt: f64) {
+        let s = &mut self.state;
+        std::mem::swap(&mut s.density0, &mut s.density1);
+        std::mem::swap(&mut s.energy0, &mut s.energy1);
+        std::mem::swap(&mut s.xvel0, &mut s.xvel1);
+        std::mem::swap(&mut s.yvel0, &mut s.yvel1);
+        s.time += dt;
+        s.dt = dt;
+        s.cycle += 1;
+    }
+
+    /// Runs cycles until model time `t_end` (diagnostics off); returns cycles run.
+    pub fn run_until(&mut self, t_end: f64) -> Result<u64, SolverError> {
+        let start = self.state.cycle;
+        while self.state.time < t_end {
+            self.cycle(t_end, false)?;
+        }
+        Ok(self.state.cycle - start)
+    }
+
+    /// Temperature (K) of every interior cell, row-major (ny, nx).
+    pub fn temperature(&self) -> Vec<f64> {
+        use crate::eos::EquationOfState;
+        let s = &self.state;
+        let g = &s.grid;
+        let mut out = Vec::with_capacity(g.cells());
+        for j in 0..g.ny as isize {
+            for i in 0..g.nx as isize {
+                let k = g.c(i, j);
+                out.push(self.eos.temperature(s.density0[k], s.energy0[k]));
+            }
+        }
+        out
+    }
+
+    /// Pressure of the current (ρ⁰, e⁰), interior cells row-major.
+    pub fn pressure(&mut self) -> Vec<f64> {
+        self.stage_eos();
+        self.state.grid.interior_cells(&self.state.pressure)
+    }
+}

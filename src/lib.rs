@@ -1,0 +1,17 @@
+//! mesoshock: a 2D plane-strain Eulerian shock hydrocode of the SALE lineage.
+//!
+//! A *scene* (TOML, SI units) is validated into a typed [`config::Scene`], turned by
+//! [`setup`] into an initial [`state::State`] on a fixed grid, and advanced by the
+//! [`hydro::Solver`], whose cycle is a short list of named stages (CloverLeaf style),
+//! each in its own file under `hydro/`. Writers in [`output`] observe the run.
+
+pub mod bvals;
+pub mod cli;
+pub mod config;
+pub mod eos;
+pub mod error;
+pub mod grid;
+pub mod hydro;
+pub mod output;
+pub mod setup;
+pub mod state;

@@ -1,0 +1,164 @@
+//! Problem set-up: a validated scene becomes a grid, an EOS and an initial state.
+//! Set-ups are separate from the solver: nothing here runs a cycle.
+
+use crate::bvals::Boundaries;
+use crate::config::{EosSpec, Scene, StateSpec};
+use crate::eos::{EquationOfState, Eos, IdealGas, MieGruneisen, StiffenedGas, Tillotson, tillotson::TillotsonParams};
+use crate::grid::Grid;
+use crate::hydro::{Direction, Params, Solver};
+use crate::state::State;
+
+/// The grid a scene asks for.
+pub fn grid(scene: &Scene) -> Grid {
+    let [nx, ny] = scene.grid.cells;
+    Grid {
+        nx: nx as usize,
+        ny: ny as usize,
+        dx: scene.grid.size[0] / nx as f64,
+        dy: scene.grid.size[1] / ny as f64,
+        x0: scene.grid.origin[0],
+        y0: scene.grid.origin[1],
+    }
+}
+
+/// The EOS of a material spec.
+pub fn eos(spec: &EosSpec) -> Eos {
+    match *spec {
+        EosSpec::IdealGas { gamma, cv } => Eos::IdealGas(IdealGas::new(gamma, cv)),
+        EosSpec::StiffenedGas { gamma, p_inf, rho_ref, cv } => Eos::StiffenedGas(StiffenedGas::new(gamma, p_inf, rho_ref, cv)),
+        EosSpec::Tillotson { rho0, a, b, bulk_a, bulk_b, e0, alpha, beta, e_iv, e_cv, cv, t0 } => {
+            Eos::Tillotson(Tillotson::new(TillotsonParams { rho0, a, b, bulk_a, bulk_b, e0, alpha, beta, e_iv, e_cv }, cv, t0))
+        }
+        EosSpec::MieGruneisen { rho0, c0, s, gamma0, cv, t0 } => Eos::MieGruneisen(MieGruneisen::new(rho0, c0, s, gamma0, cv, t0)),
+    }
+}
+
+/// Solver parameters of a scene.
+pub fn params(scene: &Scene) -> Params {
+    let t = &scene.time;
+    let n = &scene.numerics;
+    Params {
+        cfl: t.cfl,
+        growth: t.growth,
+        dt_initial: t.dt_initial,
+        dt_max: t.dt_max.unwrap_or(t.end),
+        dt_min: t.dt_min,
+        viscosity_linear: n.viscosity_linear,
+        viscosity_quadratic: n.viscosity_quadratic,
+        hourglass: n.hourglass,
+        first_sweep: if n.first_sweep == "y" { Direction::Y } else { Direction::X },
+        remap_ke_fix: n.remap_ke_fix,
+    }
+}
+
+/// Point state of a spec: (ρ, e, u, v).
+fn point_state(spec: &StateSpec, eos: &Eos, x: f64, y: f64) -> (f64, f64, f64, f64) {
+    let e = match (spec.internal_energy, spec.pressure) {
+        (Some(e), _) => e,
+        (None, Some(p)) => eos.energy_from_pressure(spec.density, p),
+        (None, None) => unreachable!("validated: pressure or internal_energy"),
+    };
+    let (u, v) = match &spec.radial_velocity {
+        Some(r) => {
+            let (dx, dy) = (x - r.centre[0], y - r.centre[1]);
+            let len = (dx * dx + dy * dy).sqrt();
+            if len > 0.0 { (r.speed * dx / len, r.speed * dy / len) } else { (0.0, 0.0) }
+        }
+        None => (spec.velocity[0], spec.velocity[1]),
+    };
+    (spec.density, e, u, v)
+}
+
+/// The spec that owns point (x, y): the last region containing it, else the background.
+fn spec_at(scene: &Scene, x: f64, y: f64) -> &StateSpec {
+    for r in scene.initial.regions.iter().rev() {
+        let inside = if let Some(rc) = &r.rect {
+            x >= rc.x[0] && x <= rc.x[1] && y >= rc.y[0] && y <= rc.y[1]
+        } else if let Some(h) = &r.half_plane {
+            h.normal[0] * x + h.normal[1] * y <= h.offset
+        } else if let Some(d) = &r.disk {
+            (x - d.centre[0]).powi(2) + (y - d.centre[1]).powi(2) <= d.radius * d.radius
+        } else {
+            false
+        };
+        if inside {
+            return &r.state;
+        }
+    }
+    &scene.initial.background
+}
+
+/// Initial state: regions averaged into cells by `n × n` sub-samples (mass and
+/// internal energy conserved per cell), node velocities the mass-weighted mean over
+/// the node's dual cell (momentum consistent with the cell masses), then deposits.
+pub fn initial_state(scene: &Scene, g: &Grid, eos: &Eos) -> State {
+    let mut st = State::new(g.clone());
+    let n = scene.numerics.init_subsamples as usize;
+    let sample = |x0: f64, y0: f64| {
+        let (mut m, mut me, mut mu, mut mv) = (0.0, 0.0, 0.0, 0.0);
+        for b in 0..n {
+            for a in 0..n {
+                let x = x0 + (a as f64 + 0.5) / n as f64 * g.dx;
+                let y = y0 + (b as f64 + 0.5) / n as f64 * g.dy;
+                let (rho, e, u, v) = point_state(spec_at(scene, x, y), eos, x, y);
+                m += rho;
+                me += rho * e;
+                mu += rho * u;
+                mv += rho * v;
+            }
+        }
+        (m, me, mu, mv)
+    };
+    let cnt = (n * n) as f64;
+    for j in 0..g.ny as isize {
+        for i in 0..g.nx as isize {
+            let (m, me, _, _) = sample(g.xn(i), g.yn(j));
+            let k = g.c(i, j);
+            st.density0[k] = m / cnt;
+            st.energy0[k] = me / m;
+        }
+    }
+    for j in 0..=g.ny as isize {
+        for i in 0..=g.nx as isize {
+            let (m, _, mu, mv) = sample(g.xn(i) - 0.5 * g.dx, g.yn(j) - 0.5 * g.dy);
+            let k = g.n(i, j);
+            st.xvel0[k] = mu / m;
+            st.yvel0[k] = mv / m;
+        }
+    }
+    for dep in &scene.initial.energy_deposits {
+        deposit(&mut st, g, dep);
+    }
+    st
+}
+
+fn deposit(st: &mut State, g: &Grid, dep: &crate::config::EnergyDeposit) {
+    let mut cells = Vec::new();
+    let mut nearest = ((0isize, 0isize), f64::INFINITY);
+    for j in 0..g.ny as isize {
+        for i in 0..g.nx as isize {
+            let r2 = (g.xc(i) - dep.centre[0]).powi(2) + (g.yc(j) - dep.centre[1]).powi(2);
+            if r2 <= dep.radius * dep.radius {
+                cells.push((i, j));
+            }
+            if r2 < nearest.1 {
+                nearest = ((i, j), r2);
+            }
+        }
+    }
+    if cells.is_empty() {
+        cells.push(nearest.0);
+    }
+    let mass: f64 = cells.iter().map(|&(i, j)| st.density0[g.c(i, j)] * g.cell_volume()).sum();
+    for (i, j) in cells {
+        st.energy0[g.c(i, j)] += dep.energy / mass;
+    }
+}
+
+/// The solver for a scene, ready to run.
+pub fn solver(scene: &Scene) -> Solver {
+    let g = grid(scene);
+    let eos = eos(&scene.materials[0].eos);
+    let state = initial_state(scene, &g, &eos);
+    Solver::new(state, eos, Boundaries::from_scene(&scene.boundary), params(scene))
+}
