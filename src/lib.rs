@@ -13,5 +13,6 @@ pub mod error;
 pub mod grid;
 pub mod hydro;
 pub mod output;
+pub mod run;
 pub mod setup;
 pub mod state;

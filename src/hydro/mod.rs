@@ -158,6 +158,20 @@ impl Stage {
     }
 }
 
+/// The stages a cycle with these parameters runs: only what the scene needs.
+pub fn stage_list(params: &Params) -> Vec<Stage> {
+    let mut stages = vec![Stage::Eos];
+    if params.viscosity_linear > 0.0 || params.viscosity_quadratic > 0.0 {
+        stages.push(Stage::Viscosity);
+    }
+    stages.extend([Stage::Timestep, Stage::PdvPredict]);
+    if params.hourglass > 0.0 {
+        stages.push(Stage::Hourglass);
+    }
+    stages.extend([Stage::Accelerate, Stage::FluxCalc, Stage::PdvCorrect, Stage::AdvecCell, Stage::AdvecMom, Stage::ResetField]);
+    stages
+}
+
 /// Why a cycle could not be completed.
 #[derive(Debug, Clone, PartialEq)]
 pub enum SolverError {
@@ -206,15 +220,7 @@ pub struct Solver {
 impl Solver {
     /// Builds the stage list from the parameters and fills all halos.
     pub fn new(mut state: State, eos: Eos, bc: Boundaries, params: Params) -> Self {
-        let mut stages = vec![Stage::Eos];
-        if params.viscosity_linear > 0.0 || params.viscosity_quadratic > 0.0 {
-            stages.push(Stage::Viscosity);
-        }
-        stages.extend([Stage::Timestep, Stage::PdvPredict]);
-        if params.hourglass > 0.0 {
-            stages.push(Stage::Hourglass);
-        }
-        stages.extend([Stage::Accelerate, Stage::FluxCalc, Stage::PdvCorrect, Stage::AdvecCell, Stage::AdvecMom, Stage::ResetField]);
+        let stages = stage_list(&params);
         let ws = Workspace::new(&state.grid, params.hourglass > 0.0);
         let g = state.grid.clone();
         bc.fill_cells(&g, &mut state.density0);

@@ -162,3 +162,36 @@ pub fn solver(scene: &Scene) -> Solver {
     let state = initial_state(scene, &g, &eos);
     Solver::new(state, eos, Boundaries::from_scene(&scene.boundary), params(scene))
 }
+
+/// Names of the stages a scene's cycle runs.
+pub fn solver_stage_names(scene: &Scene) -> Vec<&'static str> {
+    let p = params(scene);
+    crate::hydro::stage_list(&p).iter().map(|s| s.name()).collect()
+}
+
+/// The derived set-up of a scene, as `mesoshock check` prints it.
+pub fn describe(scene: &Scene, file: &str) -> String {
+    use std::fmt::Write;
+    let g = grid(scene);
+    let mut solver = solver(scene);
+    let (dt, cell) = solver.stable_dt();
+    let mut o = String::new();
+    let _ = writeln!(o, "scene      {file}{}", if scene.title.is_empty() { String::new() } else { format!(" — {}", scene.title) });
+    let _ = writeln!(o, "grid       {} × {} = {} cells, Δx = {:.4e} m, Δy = {:.4e} m", g.nx, g.ny, g.cells(), g.dx, g.dy);
+    let _ = writeln!(o, "domain     x ∈ [{:.4e}, {:.4e}] m, y ∈ [{:.4e}, {:.4e}] m", g.x0, g.xn(g.nx as isize), g.y0, g.yn(g.ny as isize));
+    for m in &scene.materials {
+        let _ = writeln!(o, "material   {} ({})", m.name, eos(&m.eos).kind());
+    }
+    let b = &scene.boundary;
+    let _ = writeln!(o, "boundaries x_low {:?}, x_high {:?}, y_low {:?}, y_high {:?}", b.x_low.0, b.x_high.0, b.y_low.0, b.y_high.0);
+    let _ = writeln!(o, "regions    {} over the background, {} energy deposit(s)", scene.initial.regions.len(), scene.initial.energy_deposits.len());
+    let est = if dt.is_finite() && dt > 0.0 { format!("≈ {:.0} cycles at this rate", (scene.time.end / dt).ceil()) } else { "no finite CFL limit in the initial state".into() };
+    let _ = writeln!(o, "time       end {:.4e} s, CFL {}, growth ≤ {}×; initial stable Δt {:.4e} s (cell {:?}), {est}", scene.time.end, scene.time.cfl, scene.time.growth, dt, cell);
+    let times = crate::run::output_times(scene);
+    let _ = writeln!(o, "output     {} snapshots (t = 0 … {:.4e} s), diagnostics every {} cycle(s)", times.len(), scene.time.end, scene.output.diagnostics_every);
+    let bpc = solver.state.bytes_per_cell();
+    let _ = writeln!(o, "memory     ≈ {:.1} MB of state ({:.0} bytes per cell)", bpc * g.cells() as f64 / 1e6, bpc);
+    let names: Vec<&str> = solver.stages().iter().map(|s| s.name()).collect();
+    let _ = writeln!(o, "stages     {}", names.join(" → "));
+    o
+}

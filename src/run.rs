@@ -1,0 +1,221 @@
+//! The `run` job: set up a scene, advance it to its end time, write the HDF5 run
+//! file as it goes (snapshots flushed at every output time), and summarise.
+
+use crate::config::Scene;
+use crate::hydro::{Solver, Totals};
+use crate::output::hdf5::{Centring, DiagnosticsSeries, FieldData, OutputError, Provenance, RunSummary, RunWriter, Snapshot};
+use crate::output::progress::Progress;
+use crate::setup;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
+use std::time::Instant;
+
+/// How to run.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    /// Final output path (`.h5`).
+    pub output: PathBuf,
+    /// Worker threads (None: rayon's default, all cores or RAYON_NUM_THREADS).
+    pub threads: Option<usize>,
+    /// Show a progress bar (if stderr is a terminal).
+    pub progress: bool,
+    /// Overwrite existing output.
+    pub force: bool,
+    /// The command line, for provenance.
+    pub command_line: String,
+}
+
+/// How a run ended.
+#[derive(Clone, Debug)]
+pub struct RunReport {
+    /// Where the output is (final name, or `.partial` if incomplete).
+    pub path: PathBuf,
+    pub summary: RunSummary,
+    /// Why the run stopped early, if it did.
+    pub failure: Option<String>,
+    /// The signal that stopped it, if any.
+    pub signal: Option<i32>,
+    /// The stage list the run used.
+    pub stages: Vec<&'static str>,
+}
+
+/// Set by the signal handlers: 0 = keep going, else the signal number.
+pub static STOP_SIGNAL: AtomicI32 = AtomicI32::new(0);
+
+/// Installs SIGINT/SIGTERM handlers that ask the run loop to stop cleanly.
+pub fn install_signal_handlers() {
+    static INSTALLED: AtomicBool = AtomicBool::new(false);
+    if INSTALLED.swap(true, Ordering::SeqCst) {
+        return;
+    }
+    for sig in [signal_hook::consts::SIGINT, signal_hook::consts::SIGTERM] {
+        // SAFETY: the handler only stores to an atomic, which is async-signal-safe.
+        let _ = unsafe { signal_hook::low_level::register(sig, move || STOP_SIGNAL.store(sig, Ordering::SeqCst)) };
+    }
+}
+
+/// Model times of snapshots: 0, the listed times, the interval multiples, and the end.
+pub fn output_times(scene: &Scene) -> Vec<f64> {
+    let end = scene.time.end;
+    let mut t = vec![0.0, end];
+    t.extend(scene.output.times.iter().copied());
+    if let Some(dt) = scene.output.interval {
+        let n = (end / dt).floor() as u64;
+        t.extend((1..=n).map(|k| k as f64 * dt).filter(|&x| x < end));
+    }
+    t.sort_by(f64::total_cmp);
+    t.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * end);
+    t
+}
+
+fn push_diag(d: &mut DiagnosticsSeries, s: &Solver, tot: &Totals, ke_loss: f64) {
+    d.cycle.push(s.state.cycle);
+    d.time.push(s.state.time);
+    d.dt.push(s.state.dt);
+    d.mass.push(tot.mass);
+    d.momentum_x.push(tot.momentum_x);
+    d.momentum_y.push(tot.momentum_y);
+    d.internal_energy.push(tot.internal_energy);
+    d.kinetic_energy.push(tot.kinetic_energy);
+    d.total_energy.push(tot.total_energy());
+    d.remap_kinetic_energy_loss.push(ke_loss);
+}
+
+/// Cell averages of a node field (for ParaView, which needs cell data on a
+/// one-cell-thick mesh).
+fn node_to_cell(s: &Solver, a: &[f64]) -> Vec<f64> {
+    let g = &s.state.grid;
+    let st = g.stride();
+    let mut out = Vec::with_capacity(g.cells());
+    for j in 0..g.ny as isize {
+        for i in 0..g.nx as isize {
+            let k = g.n(i, j);
+            out.push(0.25 * ((a[k] + a[k + 1]) + (a[k + st] + a[k + st + 1])));
+        }
+    }
+    out
+}
+
+fn write_snapshot(w: &mut RunWriter, s: &mut Solver, index: usize, diag: &DiagnosticsSeries) -> Result<(), OutputError> {
+    let g = s.state.grid.clone();
+    let density = g.interior_cells(&s.state.density0);
+    let energy = g.interior_cells(&s.state.energy0);
+    let pressure = s.pressure();
+    let temperature = s.temperature();
+    let vxc = node_to_cell(s, &s.state.xvel0);
+    let vyc = node_to_cell(s, &s.state.yvel0);
+    let vx = g.interior_nodes(&s.state.xvel0);
+    let vy = g.interior_nodes(&s.state.yvel0);
+    let cell = |name, unit, data| FieldData { name, unit, centring: Centring::Cell, data };
+    let node = |name, unit, data| FieldData { name, unit, centring: Centring::Node, data };
+    let snap = Snapshot {
+        index,
+        time: s.state.time,
+        cycle: s.state.cycle,
+        fields: vec![
+            cell("density", "kg/m^3", &density),
+            cell("pressure", "Pa", &pressure),
+            cell("internal_energy", "J/kg", &energy),
+            cell("temperature", "K", &temperature),
+            cell("vx_cell", "m/s", &vxc),
+            cell("vy_cell", "m/s", &vyc),
+            node("vx", "m/s", &vx),
+            node("vy", "m/s", &vy),
+        ],
+    };
+    w.write_snapshot(&snap, diag)
+}
+
+/// Runs `scene`. Errors before the first cycle (bad output path, existing file) are
+/// `Err`; a failure or interruption during the run is reported in the `RunReport`
+/// with the output kept and marked incomplete.
+pub fn run(scene: &Scene, scene_path: &Path, scene_text: &str, opts: &RunOptions) -> Result<RunReport, OutputError> {
+    let wall = Instant::now();
+    let mut solver = setup::solver(scene);
+    let g = solver.state.grid.clone();
+    let prov = Provenance {
+        version: env!("CARGO_PKG_VERSION").to_string(),
+        command_line: opts.command_line.clone(),
+        scene_path: scene_path.display().to_string(),
+        scene_text: scene_text.to_string(),
+        seed: None,
+    };
+    let mut writer = RunWriter::create(&opts.output, &prov, &g.x_nodes(), &g.y_nodes(), opts.force)?;
+    let stages: Vec<&'static str> = solver.stages().iter().map(|s| s.name()).collect();
+
+    let pool = {
+        let mut b = rayon::ThreadPoolBuilder::new();
+        if let Some(n) = opts.threads {
+            b = b.num_threads(n);
+        }
+        b.build().expect("thread pool")
+    };
+    let threads = pool.current_num_threads();
+    let times = output_times(scene);
+    let t_end = scene.time.end;
+    let every = scene.output.diagnostics_every;
+    let max_cycles = scene.time.max_cycles.unwrap_or(u64::MAX);
+    let progress = Progress::new(opts.progress, t_end);
+
+    let mut diag = DiagnosticsSeries::default();
+    let initial = pool.install(|| solver.totals());
+    push_diag(&mut diag, &solver, &initial, 0.0);
+    let mut compute_seconds = 0.0;
+    let outcome: Result<(), (String, Option<i32>)> = pool.install(|| {
+        write_snapshot(&mut writer, &mut solver, 0, &diag).map_err(|e| (e.to_string(), None))?;
+        let mut next = 1;
+        let mut ke_loss_since = 0.0;
+        while next < times.len() {
+            let sig = STOP_SIGNAL.load(Ordering::SeqCst);
+            if sig != 0 {
+                return Err((format!("interrupted by signal {sig} at cycle {}", solver.state.cycle), Some(sig)));
+            }
+            if solver.state.cycle >= max_cycles {
+                return Err((format!("stopped at time.max_cycles = {max_cycles} before time.end"), None));
+            }
+            let t_stop = times[next];
+            let diagnose = (solver.state.cycle + 1) % every == 0;
+            let t0 = Instant::now();
+            let info = solver.cycle(t_stop, diagnose).map_err(|e| (e.to_string(), None))?;
+            compute_seconds += t0.elapsed().as_secs_f64();
+            ke_loss_since += info.remap_ke_loss.unwrap_or(0.0);
+            let at_output = solver.state.time >= t_stop;
+            if diagnose || at_output {
+                let tot = solver.totals();
+                push_diag(&mut diag, &solver, &tot, ke_loss_since);
+                ke_loss_since = 0.0;
+            }
+            progress.update(solver.state.cycle, solver.state.time, info.dt);
+            if at_output {
+                write_snapshot(&mut writer, &mut solver, next, &diag).map_err(|e| (e.to_string(), None))?;
+                next += 1;
+            }
+        }
+        Ok(())
+    });
+    progress.finish();
+
+    let last = pool.install(|| solver.totals());
+    let cycles = solver.state.cycle;
+    let rel = |a: f64, b: f64| if b != 0.0 { (a - b) / b.abs() } else { a - b };
+    let summary = RunSummary {
+        cycles,
+        model_time: solver.state.time,
+        wall_seconds: wall.elapsed().as_secs_f64(),
+        cell_updates_per_second: if compute_seconds > 0.0 { (g.cells() as f64 * cycles as f64) / compute_seconds } else { 0.0 },
+        mass_drift: rel(last.mass, initial.mass),
+        energy_drift: rel(last.total_energy(), initial.total_energy()),
+        momentum_drift: [(last.momentum_x - initial.momentum_x) / initial.mass, (last.momentum_y - initial.momentum_y) / initial.mass],
+        threads,
+    };
+    match outcome {
+        Ok(()) => {
+            let path = writer.finish(&summary, &diag)?;
+            Ok(RunReport { path, summary, failure: None, signal: None, stages })
+        }
+        Err((reason, signal)) => {
+            let path = writer.abort(&summary, &diag, &reason)?;
+            Ok(RunReport { path, summary, failure: Some(reason), signal, stages })
+        }
+    }
+}
