@@ -171,7 +171,15 @@ pub fn run(scene: &Scene, scene_path: &Path, scene_text: &str, opts: &RunOptions
                 return Err((format!("interrupted by signal {sig} at cycle {}", solver.state.cycle), Some(sig)));
             }
             if solver.state.cycle >= max_cycles {
-                return Err((format!("stopped at time.max_cycles = {max_cycles} before time.end"), None));
+                // The scene's own stop condition: write the final state and end normally.
+                if solver.state.time < times[times.len() - 1] {
+                    let tot = solver.totals();
+                    if diag.cycle.last() != Some(&solver.state.cycle) {
+                        push_diag(&mut diag, &solver, &tot, ke_loss_since);
+                    }
+                    write_snapshot(&mut writer, &mut solver, next, &diag).map_err(|e| (e.to_string(), None))?;
+                }
+                break;
             }
             let t_stop = times[next];
             let diagnose = (solver.state.cycle + 1) % every == 0;

@@ -91,7 +91,8 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
 
 /// Adds "did you mean …?" to serde's unknown-field/variant messages.
 fn with_suggestion(msg: &str) -> String {
-    let msg = msg.trim().to_string();
+    // toml appends "\nin `table`"; the key path already says where.
+    let msg = msg.lines().next().unwrap_or("").trim().to_string();
     let Some(rest) = msg.strip_prefix("unknown field `").or_else(|| msg.strip_prefix("unknown variant `")) else {
         return msg;
     };

@@ -67,7 +67,8 @@ pub struct TimeSpec {
     /// Smallest tolerated time step (s); the run stops with an error below it.
     #[serde(default = "default_dt_floor")]
     pub dt_min: f64,
-    /// Stop after this many cycles even if `end` is not reached.
+    /// End the run after this many cycles even if `end` is not reached (a normal,
+    /// complete end, e.g. for benchmarks; the final state is written).
     pub max_cycles: Option<u64>,
 }
 

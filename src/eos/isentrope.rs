@@ -83,8 +83,9 @@ mod tests {
         for rho in [0.3, 0.9, 1.0, 2.0, 4.5] {
             let (e, t) = s.at(rho);
             let exact = shift * (rho as f64).powf(g - 1.0) - shift;
-            assert!((e - exact).abs() < 1e-6 * shift, "e_s({rho}) = {e}, exact {exact}");
-            assert!((t - 300.0 * (rho as f64).powf(g - 1.0)).abs() < 1e-6 * t);
+            // Linear interpolation in ln ρ between nodes: error O(Δ²/8) relative.
+            assert!((e - exact).abs() < 2e-5 * shift, "e_s({rho}) = {e}, exact {exact}");
+            assert!((t - 300.0 * (rho as f64).powf(g - 1.0)).abs() < 2e-5 * t);
         }
     }
 }

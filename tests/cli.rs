@@ -1,0 +1,139 @@
+//! The binary as a user meets it: bad input gives one clear line and exit code 2,
+//! a run writes an HDF5 file another reader can read, a killed run keeps its output.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_mesoshock"))
+}
+
+fn sod() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("configs/verification/sod_x.toml")
+}
+
+fn write_scene(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// Exit code 2, exactly one line on stderr starting with "error:", no panic.
+fn assert_input_error(out: &Output, must_contain: &[&str]) {
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "stderr: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 1, "expected one line, got: {err}");
+    assert!(lines[0].starts_with("error: "), "{err}");
+    for m in must_contain {
+        assert!(lines[0].contains(m), "`{m}` missing in: {err}");
+    }
+}
+
+#[test]
+fn unknown_key_is_refused_with_suggestion() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(sod()).unwrap().replace("cells =", "celss =");
+    let p = write_scene(dir.path(), "typo.toml", &text);
+    let out = bin().arg("check").arg(&p).output().unwrap();
+    assert_input_error(&out, &["typo.toml", "grid", "celss", "did you mean `cells`?"]);
+}
+
+#[test]
+fn negative_density_is_refused() {
+    let out = bin().arg("check").arg(sod()).args(["--set", "initial.background.density=-1.0"]).output().unwrap();
+    assert_input_error(&out, &["initial.background.density", "-1", "positive"]);
+}
+
+#[test]
+fn empty_grid_is_refused() {
+    let out = bin().arg("run").arg(sod()).args(["--set", "grid.cells=[0,4]", "-o", "never.h5"]).output().unwrap();
+    assert_input_error(&out, &["grid.cells", "empty"]);
+    assert!(!Path::new("never.h5").exists());
+}
+
+#[test]
+fn missing_file_is_refused() {
+    let out = bin().args(["run", "no/such/scene.toml"]).output().unwrap();
+    assert_input_error(&out, &["no/such/scene.toml", "cannot read"]);
+}
+
+#[test]
+fn bad_set_syntax_is_refused() {
+    let out = bin().arg("check").arg(sod()).args(["--set", "time.end"]).output().unwrap();
+    assert_input_error(&out, &["--set", "key.path=value"]);
+}
+
+#[test]
+fn check_prints_the_derived_setup() {
+    let out = bin().arg("check").arg(sod()).output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    let s = String::from_utf8_lossy(&out.stdout);
+    assert!(s.contains("400 × 4 = 1600 cells"), "{s}");
+    assert!(s.contains("stages     eos → viscosity → timestep"), "{s}");
+    assert!(s.contains("initial stable Δt"), "{s}");
+}
+
+#[test]
+fn run_writes_a_file_a_second_reader_reads() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_path = dir.path().join("sod.h5");
+    let out = bin().arg("run").arg(sod()).args(["--quiet", "--threads", "2", "-o"]).arg(&out_path).output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(dir.path().join("sod.xmf").exists());
+    let f = hdf5_reader::Hdf5File::open(&out_path).unwrap();
+    let root = f.root_group().unwrap();
+    assert_eq!(root.attribute("complete").unwrap().read_scalar::<i64>().unwrap(), 1);
+    let cycles = root.attribute("cycles").unwrap().read_scalar::<i64>().unwrap();
+    assert!(cycles > 100);
+    assert!(root.attribute("cell_updates_per_second").unwrap().read_scalar::<f64>().unwrap() > 0.0);
+    // Three snapshots: 0, 0.125, 0.25; the last holds the shocked tube.
+    let last = f.group("/fields/000002").unwrap();
+    assert_eq!(last.attribute("time").unwrap().read_scalar::<f64>().unwrap(), 0.25);
+    let ds = f.dataset("/fields/000002/density").unwrap();
+    assert_eq!(ds.shape(), [4, 400]);
+    let mut rho = vec![0.0f64; 1600];
+    ds.read_into(&mut rho).unwrap();
+    assert!((rho[0] - 1.0).abs() < 1e-12 && (rho[399] - 0.125).abs() < 1e-12);
+    assert!(rho.iter().any(|&r| (r - 0.4263).abs() < 2e-3), "plateau of the exact solution present");
+    let m = f.dataset("/diagnostics/mass").unwrap();
+    let n = m.shape()[0] as usize;
+    let mut mass = vec![0.0f64; n];
+    m.read_into(&mut mass).unwrap();
+    assert_eq!(n as i64, cycles + 1);
+    assert!(mass.iter().all(|x| ((x - mass[0]) / mass[0]).abs() < 1e-12));
+}
+
+#[test]
+fn existing_output_is_not_overwritten_without_force() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_path = dir.path().join("x.h5");
+    std::fs::write(&out_path, b"precious").unwrap();
+    let out = bin().arg("run").arg(sod()).args(["--quiet", "-o"]).arg(&out_path).output().unwrap();
+    assert_input_error(&out, &["exists", "--force"]);
+    assert_eq!(std::fs::read(&out_path).unwrap(), b"precious");
+}
+
+#[test]
+fn terminated_run_keeps_a_readable_incomplete_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_path = dir.path().join("long.h5");
+    let mut child = bin()
+        .arg("run")
+        .arg(sod())
+        .args(["--quiet", "--set", "grid.cells=[4000,4]", "--set", "output.interval=0.002", "-o"])
+        .arg(&out_path)
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(1500));
+    let _ = Command::new("kill").args(["-TERM", &child.id().to_string()]).status();
+    let status = child.wait().unwrap();
+    let partial = dir.path().join("long.h5.partial");
+    assert_eq!(status.code(), Some(143), "exit status {status:?}");
+    assert!(!out_path.exists() && partial.exists());
+    let f = hdf5_reader::Hdf5File::open(&partial).unwrap();
+    let root = f.root_group().unwrap();
+    assert_eq!(root.attribute("complete").unwrap().read_scalar::<i64>().unwrap(), 0);
+    assert!(f.dataset("/fields/000000/density").is_ok());
+}

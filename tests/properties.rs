@@ -1,0 +1,90 @@
+//! Conservation, symmetry and determinism of the hydro core.
+
+use mesoshock::config::parse_scene;
+use mesoshock::hydro::Solver;
+use mesoshock::setup;
+
+/// A closed box (free-slip walls) with a 2D blast and a shear, so every stage works.
+fn box_scene(nx: usize, ny: usize, transposed: bool) -> String {
+    let (lx, ly) = if transposed { (0.6, 1.0) } else { (1.0, 0.6) };
+    let (cx, cy) = if transposed { (0.25, 0.3) } else { (0.3, 0.25) };
+    let (vx, vy) = if transposed { (0.0, 0.3) } else { (0.3, 0.0) };
+    let sweep = if transposed { "y" } else { "x" };
+    format!(
+        r#"
+[grid]
+cells = [{nx}, {ny}]
+size = [{lx}, {ly}]
+[time]
+end = 0.15
+[numerics]
+first_sweep = "{sweep}"
+hourglass = 0.05
+[[materials]]
+name = "gas"
+eos = {{ type = "ideal_gas", gamma = 1.4 }}
+[initial.background]
+material = "gas"
+density = 1.0
+pressure = 0.1
+[[initial.regions]]
+disk = {{ centre = [{cx}, {cy}], radius = 0.12 }}
+state = {{ material = "gas", density = 2.0, pressure = 5.0, velocity = [{vx}, {vy}] }}
+"#
+    )
+}
+
+fn run(text: &str, threads: usize) -> Solver {
+    let scene = parse_scene(text, "box.toml", &[]).unwrap();
+    let mut s = setup::solver(&scene);
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    pool.install(|| s.run_until(scene.time.end).unwrap());
+    s
+}
+
+#[test]
+fn closed_box_conserves_mass_and_energy() {
+    let scene = parse_scene(&box_scene(60, 36, false), "box.toml", &[]).unwrap();
+    let mut s = setup::solver(&scene);
+    let t0 = s.totals();
+    s.run_until(0.15).unwrap();
+    let t1 = s.totals();
+    let dm = (t1.mass - t0.mass) / t0.mass;
+    let de = (t1.total_energy() - t0.total_energy()) / t0.total_energy();
+    eprintln!("closed box: {} cycles, mass drift {dm:.2e}, energy drift {de:.2e}", s.state.cycle);
+    assert!(dm.abs() < 1e-12, "mass drift {dm}");
+    // Exact but for the DeBar limit (heat may take at most half of a cell's energy).
+    assert!(de.abs() < 1e-6, "energy drift {de}");
+}
+
+#[test]
+fn transposed_scene_gives_transposed_result() {
+    let a = run(&box_scene(30, 18, false), 1);
+    let b = run(&box_scene(18, 30, true), 1);
+    assert_eq!(a.state.cycle, b.state.cycle);
+    let (ga, gb) = (&a.state.grid, &b.state.grid);
+    let mut worst: f64 = 0.0;
+    for j in 0..ga.ny as isize {
+        for i in 0..ga.nx as isize {
+            let (x, y) = (a.state.density0[ga.c(i, j)], b.state.density0[gb.c(j, i)]);
+            worst = worst.max((x - y).abs() / x);
+            let (u, v) = (a.state.xvel0[ga.n(i, j)], b.state.yvel0[gb.n(j, i)]);
+            worst = worst.max((u - v).abs() / 1.0);
+        }
+    }
+    eprintln!("transposition: worst relative difference {worst:.2e} after {} cycles", a.state.cycle);
+    assert!(worst < 1e-10, "transposed run differs by {worst}");
+}
+
+#[test]
+fn one_and_two_threads_give_identical_bits() {
+    let a = run(&box_scene(40, 30, false), 1);
+    let b = run(&box_scene(40, 30, false), 2);
+    assert_eq!(a.state.cycle, b.state.cycle);
+    assert_eq!(a.state.time.to_bits(), b.state.time.to_bits());
+    for (x, y) in [(&a.state.density0, &b.state.density0), (&a.state.energy0, &b.state.energy0), (&a.state.xvel0, &b.state.xvel0), (&a.state.yvel0, &b.state.yvel0)] {
+        assert!(x.iter().zip(y.iter()).all(|(p, q)| p.to_bits() == q.to_bits()));
+    }
+    let (ta, tb) = (a.totals(), b.totals());
+    assert_eq!(ta.total_energy().to_bits(), tb.total_energy().to_bits());
+}
