@@ -122,3 +122,53 @@ fn mie_gruneisen_flyer_plate() {
     assert!((um - up).abs() <= 0.01 * up);
     assert!((pm - p_exact).abs() <= 0.02 * p_exact);
 }
+
+/// A fixed-velocity wall (piston, an inflow boundary on the Eulerian grid) driving
+/// into ideal gas at rest: shocked state of the Rankine–Hugoniot relations,
+/// U_s = (γ+1)v/4 + √(((γ+1)v/4)² + c0²), P1 = P0 + ρ0 U_s v, ρ1 = ρ0 U_s/(U_s − v).
+#[test]
+fn piston_drives_the_exact_shock() {
+    let text = r#"
+[grid]
+cells = [400, 2]
+size = [4.0, 0.02]
+[time]
+end = 1.0
+[boundary]
+x_low = { kind = "velocity", velocity = 1.0 }
+x_high = "outflow"
+[[materials]]
+name = "gas"
+eos = { type = "ideal_gas", gamma = 1.4 }
+[initial.background]
+material = "gas"
+density = 1.0
+pressure = 1.0
+"#;
+    let scene = mesoshock::config::parse_scene(text, "piston.toml", &[]).unwrap();
+    let mut s = setup::solver(&scene);
+    s.run_until(1.0).unwrap();
+    let g = s.state.grid.clone();
+    let p = s.pressure();
+    let (gamma, v, c0): (f64, f64, f64) = (1.4, 1.0, 1.4f64.sqrt());
+    let a = (gamma + 1.0) * v / 4.0;
+    let us = a + (a * a + c0 * c0).sqrt();
+    let (p1, rho1) = (1.0 + us * v, us / (us - v));
+    // Gas that entered through the wall fills 0 < x < v t and carries the state of the
+    // cell next to it (with the start-up "wall heating" of a piston); the gas that was
+    // in the domain and has been shocked fills v t < x < U_s t: sample inside that.
+    // The shock is where P crosses the mean of P0 and P1 (linear interpolation).
+    let row: Vec<(f64, f64, f64)> = (0..g.nx as isize).map(|i| (g.xc(i), p[g.nx + i as usize], s.state.density0[g.c(i, 1)])).collect();
+    let plateau: Vec<&(f64, f64, f64)> = row.iter().filter(|r| r.0 > v + 0.1 && r.0 < us - 0.1).collect();
+    let pm = plateau.iter().map(|r| r.1).sum::<f64>() / plateau.len() as f64;
+    let rm = plateau.iter().map(|r| r.2).sum::<f64>() / plateau.len() as f64;
+    let half = 0.5 * (1.0 + p1);
+    let xs = row
+        .windows(2)
+        .find(|w| w[0].1 >= half && w[1].1 < half)
+        .map(|w| w[0].0 + (half - w[0].1) / (w[1].1 - w[0].1) * (w[1].0 - w[0].0))
+        .unwrap();
+    eprintln!("piston: P1 = {pm:.4} (exact {p1:.4}), ρ1 = {rm:.4} (exact {rho1:.4}), shock at {xs:.4} (exact {us:.4})");
+    assert!((pm - p1).abs() < 0.01 * p1 && (rm - rho1).abs() < 0.01 * rho1);
+    assert!((xs - us).abs() < 2.0 * g.dx);
+}
