@@ -106,6 +106,15 @@ pub struct Numerics {
     /// internal energy (DeBar fix), so the remap conserves total energy.
     #[serde(default = "yes")]
     pub remap_ke_fix: bool,
+    /// Material fluxes out of mixed cells: `"plic"` (Youngs interface
+    /// reconstruction, sharp) or `"donor_cell"` (donor volume fractions, diffusive;
+    /// for comparison).
+    #[serde(default = "default_interface")]
+    pub interface: String,
+}
+
+fn default_interface() -> String {
+    "plic".into()
 }
 
 fn yes() -> bool {
@@ -128,7 +137,7 @@ fn default_subsamples() -> u32 {
 
 impl Default for Numerics {
     fn default() -> Self {
-        Self { viscosity_linear: default_avis(), viscosity_quadratic: default_avis2(), hourglass: 0.0, init_subsamples: default_subsamples(), first_sweep: default_sweep(), remap_ke_fix: true }
+        Self { viscosity_linear: default_avis(), viscosity_quadratic: default_avis2(), hourglass: 0.0, init_subsamples: default_subsamples(), first_sweep: default_sweep(), remap_ke_fix: true, interface: default_interface() }
     }
 }
 
@@ -152,7 +161,13 @@ pub struct Boundaries {
 pub struct MaterialSpec {
     pub name: String,
     pub eos: EosSpec,
+    /// Most tensile pressure the material sustains (Pa, ≤ 0); below it, void opens
+    /// (spall). Omit for a material that never fails in tension.
+    pub min_pressure: Option<f64>,
 }
+
+/// The reserved material name of empty space.
+pub const VOID: &str = "void";
 
 /// Equation-of-state parameters, selected by `type`.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
@@ -214,10 +229,11 @@ pub struct InitialSpec {
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct StateSpec {
-    /// Material name (one of `[[materials]]`).
+    /// Material name (one of `[[materials]]`), or `"void"` (empty space: no other keys).
     pub material: String,
     /// Density (kg/m³).
-    pub density: f64,
+    #[serde(default)]
+    pub density: Option<f64>,
     /// Pressure (Pa).
     pub pressure: Option<f64>,
     /// Specific internal energy (J/kg).

@@ -67,6 +67,10 @@ pub fn validate(s: &Scene) -> Check {
         return fail("numerics.first_sweep", format!("value \"{}\" must be \"x\" or \"y\"", n.first_sweep));
     }
 
+    if n.interface != "plic" && n.interface != "donor_cell" {
+        return fail("numerics.interface", format!("value \"{}\" must be \"plic\" or \"donor_cell\"", n.interface));
+    }
+
     let b = &s.boundary;
     for (axis, lo, hi) in [("x", b.x_low.0, b.x_high.0), ("y", b.y_low.0, b.y_high.0)] {
         let (pl, ph) = (lo == BoundaryKind::Periodic, hi == BoundaryKind::Periodic);
@@ -87,6 +91,14 @@ pub fn validate(s: &Scene) -> Check {
         let key = format!("materials.{i}");
         if m.name.trim().is_empty() {
             return fail(format!("{key}.name"), "a material needs a non-empty name");
+        }
+        if m.name == super::VOID {
+            return fail(format!("{key}.name"), "\"void\" is reserved for empty space; choose another name");
+        }
+        if let Some(pmin) = m.min_pressure {
+            if !(pmin.is_finite() && pmin <= 0.0) {
+                return fail(format!("{key}.min_pressure"), format!("value {pmin} must be a finite pressure ≤ 0 (Pa)"));
+            }
         }
         if s.materials[..i].iter().any(|o| o.name == m.name) {
             return fail(format!("{key}.name"), format!("value \"{}\" is used by two materials; names must be unique", m.name));
@@ -121,15 +133,6 @@ pub fn validate(s: &Scene) -> Check {
             positive(&format!("{key}.disk.radius"), d.radius)?;
         }
         validate_state(&format!("{key}.state"), &r.state, &names)?;
-        if r.state.material != s.initial.background.material {
-            return fail(
-                format!("{key}.state.material"),
-                format!(
-                    "value \"{}\": this version runs one material per scene (the background's \"{}\"); mixed-material cells are not implemented yet",
-                    r.state.material, s.initial.background.material
-                ),
-            );
-        }
     }
     for (i, d) in s.initial.energy_deposits.iter().enumerate() {
         let key = format!("initial.energy_deposits.{i}");
@@ -154,10 +157,19 @@ pub fn validate(s: &Scene) -> Check {
 }
 
 fn validate_state(key: &str, st: &StateSpec, names: &[&str]) -> Check {
-    if !names.contains(&st.material.as_str()) {
-        return fail(format!("{key}.material"), format!("value \"{}\" is not a material; defined: {}", st.material, names.join(", ")));
+    if st.material == super::VOID {
+        if st.density.is_some() || st.pressure.is_some() || st.internal_energy.is_some() || st.radial_velocity.is_some() || st.velocity != [0.0, 0.0] {
+            return fail(key, "a \"void\" state takes no density, pressure, energy or velocity");
+        }
+        return Ok(());
     }
-    positive(&format!("{key}.density"), st.density)?;
+    if !names.contains(&st.material.as_str()) {
+        return fail(format!("{key}.material"), format!("value \"{}\" is not a material; defined: {} (or \"void\")", st.material, names.join(", ")));
+    }
+    match st.density {
+        Some(d) => positive(&format!("{key}.density"), d)?,
+        None => return fail(key, "give `density` (kg/m³)"),
+    }
     match (st.pressure, st.internal_energy) {
         (Some(p), None) => finite(&format!("{key}.pressure"), &[p])?,
         (None, Some(e)) => finite(&format!("{key}.internal_energy"), &[e])?,

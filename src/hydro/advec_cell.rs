@@ -28,25 +28,17 @@ pub fn extents(g: &Grid, dir: Direction) -> (isize, isize) {
     }
 }
 
-/// One sweep: updates `rho1`, `e1` on interior cells and leaves in `ws` the face
-/// mass fluxes and post-sweep volumes that the momentum sweep needs.
-pub fn advec_cell(g: &Grid, dir: Direction, first: bool, rho1: &mut Vec<f64>, e1: &mut Vec<f64>, ws: &mut Workspace) {
-    let s = g.stride() as isize;
-    let d = dir.offset(g);
+/// Volumes of every padded cell before and after this sweep (into `ws.pre_vol`,
+/// `ws.post_vol`).
+pub fn sweep_volumes(g: &Grid, dir: Direction, first: bool, ws: &mut Workspace) {
+    let s = g.stride();
     let vol = g.cell_volume();
     let gi = GHOST as isize;
-    let (na, nc) = extents(g, dir);
     let (fx, fy) = (&ws.vol_flux_x, &ws.vol_flux_y);
-    let along_flux = match dir {
-        Direction::X => fx,
-        Direction::Y => fy,
-    };
-
-    // Volumes before and after this sweep, on every padded cell.
     let (all_i, all_j) = ((-gi, g.nx as isize + gi - 1), (-gi, g.ny as isize + gi - 1));
     par_fill2(g, &mut ws.pre_vol, &mut ws.post_vol, all_i, all_j, |k, _, _| {
         let dfx = fx[k + 1] - fx[k];
-        let dfy = fy[(k as isize + s) as usize] - fy[k];
+        let dfy = fy[k + s] - fy[k];
         let dalong = match dir {
             Direction::X => dfx,
             Direction::Y => dfy,
@@ -58,13 +50,28 @@ pub fn advec_cell(g: &Grid, dir: Direction, first: bool, rho1: &mut Vec<f64>, e1
             (vol + dalong, vol)
         }
     });
+}
 
+/// (donor, upwind, downwind) cells of face `f` for a flux of sign `flux`.
+#[inline(always)]
+pub fn donor_cells(f: usize, flux: f64, d: isize) -> (usize, usize, usize) {
+    let f = f as isize;
+    if flux > 0.0 { ((f - d) as usize, (f - 2 * d) as usize, f as usize) } else { (f as usize, (f + d) as usize, (f - d) as usize) }
+}
+
+/// One sweep: updates `rho1`, `e1` on interior cells and leaves in `ws` the face
+/// mass fluxes and post-sweep volumes that the momentum sweep needs.
+pub fn advec_cell(g: &Grid, dir: Direction, first: bool, rho1: &mut Vec<f64>, e1: &mut Vec<f64>, ws: &mut Workspace) {
+    let d = dir.offset(g);
+    let (na, nc) = extents(g, dir);
+    sweep_volumes(g, dir, first, ws);
+    let along_flux = match dir {
+        Direction::X => &ws.vol_flux_x,
+        Direction::Y => &ws.vol_flux_y,
+    };
     let pre = &ws.pre_vol;
     let (rho, e) = (&*rho1, &*e1);
-    let donor = |f: usize, flux: f64| -> (usize, usize, usize) {
-        let f = f as isize;
-        if flux > 0.0 { ((f - d) as usize, (f - 2 * d) as usize, f as usize) } else { (f as usize, (f + d) as usize, (f - d) as usize) }
-    };
+    let donor = |f: usize, flux: f64| donor_cells(f, flux, d);
 
     // Mass fluxes on faces one past the domain in both directions (the momentum
     // sweep averages them onto the dual faces of boundary nodes).

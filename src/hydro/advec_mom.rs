@@ -76,7 +76,7 @@ pub fn advec_mom(g: &Grid, dir: Direction, ke_fix: bool, rho1: &[f64], e1: &mut 
         }
     }
     if ke_fix {
-        heat_cells(g, rho1, post, &ws.ke_loss, e1);
+        heat_cells(g, rho1, post, &ws.ke_loss, e1, &mut ws.heat);
     }
 }
 
@@ -85,15 +85,19 @@ pub fn advec_mom(g: &Grid, dir: Direction, ke_fix: bool, rho1: &[f64], e1: &mut 
 /// flow), the heat is negative; it may take at most half of a cell's internal
 /// energy, so cold gas (e = 0, as in Noh's problem) never goes negative. Energy left
 /// unbalanced by that limit shows in the run's reported energy drift.
-fn heat_cells(g: &Grid, rho1: &[f64], post: &[f64], loss: &[f64], e1: &mut [f64]) {
+fn heat_cells(g: &Grid, rho1: &[f64], post: &[f64], loss: &[f64], e1: &mut [f64], heat: &mut [f64]) {
     let s = g.stride();
     let (nx, ny) = (g.nx as isize - 1, g.ny as isize - 1);
-    crate::hydro::kernel::par_update(g, e1, (0, nx), (0, ny), |k, e| {
+    let e_before = &*e1;
+    crate::hydro::kernel::par_fill(g, heat, (0, nx), (0, ny), |k, _, _| {
+        let e = e_before[k];
         let m = rho1[k] * post[k];
         if m <= 0.0 {
-            return e;
+            return 0.0;
         }
         let de = 0.25 * ((loss[k] + loss[k + 1]) + (loss[k + s] + loss[k + s + 1])) / m;
-        if de >= 0.0 || e <= 0.0 { e + de.max(0.0) } else { e + de.max(-0.5 * e) }
+        if de >= 0.0 || e <= 0.0 { de.max(0.0) } else { de.max(-0.5 * e) }
     });
+    let heat = &*heat;
+    crate::hydro::kernel::par_update(g, e1, (0, nx), (0, ny), |k, e| e + heat[k]);
 }

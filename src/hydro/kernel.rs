@@ -110,3 +110,24 @@ pub fn superbee_slope(up: f64, donor: f64, down: f64) -> f64 {
     let (x, y) = (a.abs(), b.abs());
     (2.0 * x).min(y).max(x.min(2.0 * y)).copysign(b)
 }
+
+/// `outs[n][idx] = f(idx, i, j)[n]` over `ir × jr`, for N arrays at once.
+pub fn par_fill_n<const N: usize>(g: &Grid, outs: [&mut [f64]; N], ir: Span, jr: Span, f: impl Fn(usize, isize, isize) -> [f64; N] + Sync + Send) {
+    let s = g.stride();
+    let mut iters: Vec<std::slice::ChunksMut<'_, f64>> = outs.into_iter().map(|a| a.chunks_mut(s)).collect();
+    let rows: Vec<Vec<&mut [f64]>> = (0..g.rows()).map(|_| iters.iter_mut().map(|it| it.next().expect("padded rows")).collect()).collect();
+    rows.into_par_iter().enumerate().for_each(|(r, mut row)| {
+        let j = Grid::row_of(r);
+        if j < jr.0 || j > jr.1 {
+            return;
+        }
+        let base = r * s;
+        for i in ir.0..=ir.1 {
+            let k = (i + G) as usize;
+            let v = f(base + k, i, j);
+            for n in 0..N {
+                row[n][k] = v[n];
+            }
+        }
+    });
+}

@@ -10,12 +10,15 @@
 
 mod accelerate;
 mod advec_cell;
+mod advec_materials;
 mod advec_mom;
 pub mod diagnostics;
 mod eos_update;
 mod flux_calc;
 mod hourglass;
+pub mod interface;
 pub mod kernel;
+pub mod materials;
 mod pdv;
 mod timestep;
 mod viscosity;
@@ -26,6 +29,7 @@ use crate::bvals::{Boundaries, Component};
 use crate::eos::Eos;
 use crate::grid::Grid;
 use crate::state::State;
+use materials::MaterialState;
 
 /// Sweep direction of the split remap.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -65,11 +69,13 @@ pub struct Workspace {
     pub ke_flux: Vec<f64>,
     pub ke_loss: Vec<f64>,
     pub ke_loss_component: Vec<f64>,
+    /// Specific heat (J/kg) the DeBar fix added to each cell in the last sweep.
+    pub heat: Vec<f64>,
 }
 
 impl Workspace {
     /// Number of padded arrays the workspace holds (for the bytes-per-cell report).
-    pub const ARRAYS: usize = 19;
+    pub const ARRAYS: usize = 20;
 
     pub fn new(g: &Grid, hourglass: bool) -> Self {
         let n = g.len();
@@ -95,6 +101,7 @@ impl Workspace {
             ke_flux: z(),
             ke_loss: z(),
             ke_loss_component: z(),
+            heat: z(),
         }
     }
 }
@@ -136,8 +143,10 @@ pub enum Stage {
     FluxCalc,
     PdvCorrect,
     AdvecCell,
+    AdvecMaterials,
     AdvecMom,
     ResetField,
+    VoidInsertion,
 }
 
 impl Stage {
@@ -152,6 +161,8 @@ impl Stage {
             Stage::FluxCalc => "flux_calc",
             Stage::PdvCorrect => "pdv_correct",
             Stage::AdvecCell => "advec_cell",
+            Stage::AdvecMaterials => "advec_materials",
+            Stage::VoidInsertion => "void_insertion",
             Stage::AdvecMom => "advec_mom",
             Stage::ResetField => "reset_field",
         }
@@ -159,8 +170,12 @@ impl Stage {
 }
 
 /// The stages a cycle with these parameters runs: only what the scene needs.
-pub fn stage_list(params: &Params) -> Vec<Stage> {
+/// Single-material scenes without void skip all interface work.
+pub fn stage_list(params: &Params, mats: Option<&MaterialState>) -> Vec<Stage> {
     let mut stages = vec![Stage::Eos];
+    if mats.is_some_and(|m| m.min_pressure.iter().any(Option::is_some)) {
+        stages.push(Stage::VoidInsertion);
+    }
     if params.viscosity_linear > 0.0 || params.viscosity_quadratic > 0.0 {
         stages.push(Stage::Viscosity);
     }
@@ -168,7 +183,8 @@ pub fn stage_list(params: &Params) -> Vec<Stage> {
     if params.hourglass > 0.0 {
         stages.push(Stage::Hourglass);
     }
-    stages.extend([Stage::Accelerate, Stage::FluxCalc, Stage::PdvCorrect, Stage::AdvecCell, Stage::AdvecMom, Stage::ResetField]);
+    let advect = if mats.is_some() { Stage::AdvecMaterials } else { Stage::AdvecCell };
+    stages.extend([Stage::Accelerate, Stage::FluxCalc, Stage::PdvCorrect, advect, Stage::AdvecMom, Stage::ResetField]);
     stages
 }
 
@@ -212,6 +228,8 @@ pub struct Solver {
     pub state: State,
     pub ws: Workspace,
     pub eos: Eos,
+    /// Per-material fields, present when the scene has several materials or void.
+    pub materials: Option<MaterialState>,
     pub bc: Boundaries,
     pub params: Params,
     stages: Vec<Stage>,
@@ -219,16 +237,21 @@ pub struct Solver {
 
 impl Solver {
     /// Builds the stage list from the parameters and fills all halos.
-    pub fn new(mut state: State, eos: Eos, bc: Boundaries, params: Params) -> Self {
-        let stages = stage_list(&params);
+    pub fn new(mut state: State, eos: Eos, mut materials: Option<MaterialState>, bc: Boundaries, params: Params) -> Self {
+        let stages = stage_list(&params, materials.as_ref());
         let ws = Workspace::new(&state.grid, params.hourglass > 0.0);
         let g = state.grid.clone();
         bc.fill_cells(&g, &mut state.density0);
         bc.fill_cells(&g, &mut state.energy0);
+        if let Some(m) = materials.as_mut() {
+            for a in m.vf0.iter_mut().chain(m.rho0.iter_mut()).chain(m.e0.iter_mut()) {
+                bc.fill_cells(&g, a);
+            }
+        }
         bc.enforce_walls(&g, &mut state.xvel0, &mut state.yvel0);
         bc.fill_nodes(&g, &mut state.xvel0, Component::X);
         bc.fill_nodes(&g, &mut state.yvel0, Component::Y);
-        Self { state, ws, eos, bc, params, stages }
+        Self { state, ws, eos, materials, bc, params, stages }
     }
 
     /// The stages of a cycle, in order.
@@ -250,13 +273,29 @@ impl Solver {
         let g = &s.grid;
         if self.stages.contains(&Stage::Viscosity) {
             viscosity::viscosity(g, p.viscosity_linear, p.viscosity_quadratic, &s.density0, &s.soundspeed, &s.xvel0, &s.yvel0, &mut s.viscosity);
+            if let Some(m) = &self.materials {
+                // No artificial viscosity where the cell holds void (SALEc): a free
+                // surface or a closing gap is not a shock.
+                kernel::par_update(g, &mut s.viscosity, (0, g.nx as isize - 1), (0, g.ny as isize - 1), |k, q| if m.void_fraction0(k) > 1e-9 { 0.0 } else { q });
+            }
         }
         timestep::cfl_limit(g, p.cfl, p.viscosity_linear, p.viscosity_quadratic, &s.soundspeed, &s.xvel0, &s.yvel0)
     }
 
     fn stage_eos(&mut self) {
         let s = &mut self.state;
-        eos_update::eos_update(&s.grid, &self.eos, &s.density0, &s.energy0, &mut s.pressure, &mut s.soundspeed);
+        match self.materials.as_mut() {
+            None => eos_update::eos_update(&s.grid, &self.eos, &s.density0, &s.energy0, &mut s.pressure, &mut s.soundspeed),
+            Some(m) => {
+                m.eos(&s.grid, &mut s.pressure, &mut s.soundspeed);
+                if self.stages.contains(&Stage::VoidInsertion) && m.insert_void(&s.grid) > 0 {
+                    m.cell_pressure(&s.grid, false, &mut s.pressure, &mut s.soundspeed);
+                    for a in m.vf0.iter_mut().chain(m.rho0.iter_mut()) {
+                        self.bc.fill_cells(&s.grid, a);
+                    }
+                }
+            }
+        }
         self.bc.fill_cells(&s.grid, &mut s.pressure);
         self.bc.fill_cells(&s.grid, &mut s.soundspeed);
     }
@@ -292,7 +331,11 @@ impl Solver {
         if dt < self.params.dt_min && dt < t_stop - self.state.time {
             return Err(SolverError::TimestepCollapse { dt, floor: self.params.dt_min, cell, time: self.state.time, cycle: self.state.cycle });
         }
-        self.lagrangian_step(dt);
+        if self.materials.is_some() {
+            self.lagrangian_step_materials(dt);
+        } else {
+            self.lagrangian_step(dt);
+        }
         let ke_before = diagnose.then(|| {
             let s = &self.state;
             diagnostics::node_totals(&s.grid, &s.density0, &s.xvel1, &s.yvel1).2
@@ -334,6 +377,62 @@ impl Solver {
         bc.fill_cells(&g, &mut s.energy1);
     }
 
+    /// The Lagrangian step with per-material closure (`materials.rs`): the predictor
+    /// and corrector volume changes go to the materials, whose own pressures give the
+    /// cell's partial pressure for the forces.
+    fn lagrangian_step_materials(&mut self, dt: f64) {
+        let p = self.params.clone();
+        let hourglass = self.stages.contains(&Stage::Hourglass);
+        let s = &mut self.state;
+        let g = s.grid.clone();
+        let bc = self.bc;
+        let ws = &mut self.ws;
+        let mats = self.materials.as_mut().expect("multi-material step");
+        let vol = g.cell_volume();
+        let st = g.stride();
+        let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
+
+        // Predictor: half-step volume change from u⁰.
+        {
+            let (u, v) = (&s.xvel0, &s.yvel0);
+            kernel::par_fill(&g, &mut ws.cell_a, all.0, all.1, |k, _, _| {
+                let (ll, lr, ul, ur) = (k, k + 1, k + st, k + st + 1);
+                0.5 * dt * (0.5 * g.dy * ((u[lr] + u[ur]) - (u[ll] + u[ul])) + 0.5 * g.dx * ((v[ul] + v[ur]) - (v[ll] + v[lr])))
+            });
+        }
+        mats.mixed_pdv(&g, &ws.cell_a, &s.viscosity, None, &s.density0);
+        mats.eos_level1(&g);
+        mats.cell_pressure(&g, true, &mut s.pressure, &mut s.soundspeed);
+        bc.fill_cells(&g, &mut s.pressure);
+        bc.fill_cells(&g, &mut s.viscosity);
+        bc.fill_cells(&g, &mut s.soundspeed);
+        if hourglass {
+            hourglass::hourglass_modes(&g, p.hourglass, &s.density0, &s.soundspeed, &s.xvel0, &s.yvel0, &mut ws.kh_x, &mut ws.kh_y);
+        }
+        let kh = hourglass.then(|| (&ws.kh_x[..], &ws.kh_y[..]));
+        accelerate::accelerate(&g, dt, &s.density0, &s.pressure, &s.viscosity, kh, &s.xvel0, &s.yvel0, &mut s.xvel1, &mut s.yvel1);
+        bc.enforce_walls(&g, &mut s.xvel1, &mut s.yvel1);
+        bc.fill_nodes(&g, &mut s.xvel1, Component::X);
+        bc.fill_nodes(&g, &mut s.yvel1, Component::Y);
+        flux_calc::flux_calc(&g, dt, &s.xvel0, &s.yvel0, &s.xvel1, &s.yvel1, &mut ws.vol_flux_x, &mut ws.vol_flux_y);
+        if hourglass {
+            hourglass::hourglass_work(&g, dt, &ws.kh_x, &ws.kh_y, &s.xvel0, &s.yvel0, &s.xvel1, &s.yvel1, &mut ws.hg_work);
+        }
+        {
+            let (fx, fy) = (&ws.vol_flux_x, &ws.vol_flux_y);
+            kernel::par_fill(&g, &mut ws.cell_a, all.0, all.1, |k, _, _| (fx[k + 1] - fx[k]) + (fy[k + st] - fy[k]));
+        }
+        let work = hourglass.then_some(&ws.hg_work[..]);
+        mats.mixed_pdv(&g, &ws.cell_a, &s.viscosity, work, &s.density0);
+        let _ = vol;
+        mats.means_level1(&g, &mut s.density1, &mut s.energy1);
+        for a in mats.vf1.iter_mut().chain(mats.rho1.iter_mut()).chain(mats.e1.iter_mut()) {
+            bc.fill_cells(&g, a);
+        }
+        bc.fill_cells(&g, &mut s.density1);
+        bc.fill_cells(&g, &mut s.energy1);
+    }
+
     fn remap(&mut self) {
         let odd = self.state.cycle % 2 == 0; // cycle counts from 0: the first cycle is "odd"
         let first = match (self.params.first_sweep, odd) {
@@ -349,11 +448,27 @@ impl Solver {
     fn sweep(&mut self, dir: Direction, first: bool) {
         let s = &mut self.state;
         let g = s.grid.clone();
-        advec_cell::advec_cell(&g, dir, first, &mut s.density1, &mut s.energy1, &mut self.ws);
+        match self.materials.as_mut() {
+            None => advec_cell::advec_cell(&g, dir, first, &mut s.density1, &mut s.energy1, &mut self.ws),
+            Some(m) => {
+                advec_materials::advec_materials(&g, dir, first, m, &mut self.ws, &mut s.density1, &mut s.energy1);
+                for a in m.vf1.iter_mut().chain(m.rho1.iter_mut()).chain(m.e1.iter_mut()) {
+                    self.bc.fill_cells(&g, a);
+                }
+            }
+        }
         self.bc.fill_cells(&g, &mut s.density1);
         self.bc.fill_cells(&g, &mut s.energy1);
         advec_mom::advec_mom(&g, dir, self.params.remap_ke_fix, &s.density1, &mut s.energy1, &mut s.xvel1, &mut s.yvel1, &mut self.ws);
         if self.params.remap_ke_fix {
+            if let Some(m) = self.materials.as_mut() {
+                // The same specific heat for every material of the cell.
+                let heat = &self.ws.heat;
+                for (e, vf) in m.e1.iter_mut().zip(&m.vf1) {
+                    kernel::par_update(&g, e, (0, g.nx as isize - 1), (0, g.ny as isize - 1), |k, x| if vf[k] > 0.0 { x + heat[k] } else { x });
+                    self.bc.fill_cells(&g, e);
+                }
+            }
             self.bc.fill_cells(&g, &mut s.energy1);
         }
         self.bc.enforce_walls(&g, &mut s.xvel1, &mut s.yvel1);
@@ -362,6 +477,9 @@ impl Solver {
     }
 
     fn reset_field(&mut self, dt: f64) {
+        if let Some(m) = self.materials.as_mut() {
+            m.reset();
+        }
         let s = &mut self.state;
         std::mem::swap(&mut s.density0, &mut s.density1);
         std::mem::swap(&mut s.energy0, &mut s.energy1);

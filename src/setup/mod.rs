@@ -5,6 +5,7 @@ use crate::bvals::Boundaries;
 use crate::config::{EosSpec, Scene, StateSpec};
 use crate::eos::{EquationOfState, Eos, IdealGas, MieGruneisen, StiffenedGas, Tillotson, tillotson::TillotsonParams};
 use crate::grid::Grid;
+use crate::hydro::materials::MaterialState;
 use crate::hydro::{Direction, Params, Solver};
 use crate::state::State;
 
@@ -51,11 +52,12 @@ pub fn params(scene: &Scene) -> Params {
     }
 }
 
-/// Point state of a spec: (ρ, e, u, v).
+/// Point state of a non-void spec: (ρ, e, u, v).
 fn point_state(spec: &StateSpec, eos: &Eos, x: f64, y: f64) -> (f64, f64, f64, f64) {
+    let rho = spec.density.expect("validated: non-void states have a density");
     let e = match (spec.internal_energy, spec.pressure) {
         (Some(e), _) => e,
-        (None, Some(p)) => eos.energy_from_pressure(spec.density, p),
+        (None, Some(p)) => eos.energy_from_pressure(rho, p),
         (None, None) => unreachable!("validated: pressure or internal_energy"),
     };
     let (u, v) = match &spec.radial_velocity {
@@ -66,7 +68,7 @@ fn point_state(spec: &StateSpec, eos: &Eos, x: f64, y: f64) -> (f64, f64, f64, f
         }
         None => (spec.velocity[0], spec.velocity[1]),
     };
-    (spec.density, e, u, v)
+    (rho, e, u, v)
 }
 
 /// The spec that owns point (x, y): the last region containing it, else the background.
@@ -88,51 +90,103 @@ fn spec_at(scene: &Scene, x: f64, y: f64) -> &StateSpec {
     &scene.initial.background
 }
 
+/// Material index of a spec (None: void).
+fn material_index(scene: &Scene, spec: &StateSpec) -> Option<usize> {
+    scene.materials.iter().position(|m| m.name == spec.material)
+}
+
+/// Whether a scene needs the multi-material machinery: several materials or void.
+pub fn is_multi_material(scene: &Scene) -> bool {
+    let void = |st: &StateSpec| st.material == crate::config::VOID;
+    scene.materials.len() > 1 || void(&scene.initial.background) || scene.initial.regions.iter().any(|r| void(&r.state))
+}
+
+/// Sub-sampled sums of the points of a rectangle: per material (count, Σρ, Σρe),
+/// and the momentum Σρu, Σρv.
+struct Samples {
+    count: Vec<f64>,
+    mass: Vec<f64>,
+    energy: Vec<f64>,
+    mom: (f64, f64),
+}
+
+fn sample(scene: &Scene, eos: &[Eos], g: &Grid, n: usize, x0: f64, y0: f64) -> Samples {
+    let nm = eos.len();
+    let mut out = Samples { count: vec![0.0; nm], mass: vec![0.0; nm], energy: vec![0.0; nm], mom: (0.0, 0.0) };
+    for b in 0..n {
+        for a in 0..n {
+            let x = x0 + (a as f64 + 0.5) / n as f64 * g.dx;
+            let y = y0 + (b as f64 + 0.5) / n as f64 * g.dy;
+            let spec = spec_at(scene, x, y);
+            let Some(m) = material_index(scene, spec) else { continue };
+            let (rho, e, u, v) = point_state(spec, &eos[m], x, y);
+            out.count[m] += 1.0;
+            out.mass[m] += rho;
+            out.energy[m] += rho * e;
+            out.mom.0 += rho * u;
+            out.mom.1 += rho * v;
+        }
+    }
+    out
+}
+
 /// Initial state: regions averaged into cells by `n × n` sub-samples (mass and
-/// internal energy conserved per cell), node velocities the mass-weighted mean over
-/// the node's dual cell (momentum consistent with the cell masses), then deposits.
-pub fn initial_state(scene: &Scene, g: &Grid, eos: &Eos) -> State {
+/// internal energy of each material conserved per cell), node velocities the
+/// mass-weighted mean over the node's dual cell (momentum consistent with the cell
+/// masses), then deposits. With several materials or void, the per-material fields
+/// are filled too.
+pub fn initial_state(scene: &Scene, g: &Grid, eos: &[Eos]) -> (State, Option<MaterialState>) {
     let mut st = State::new(g.clone());
     let n = scene.numerics.init_subsamples as usize;
-    let sample = |x0: f64, y0: f64| {
-        let (mut m, mut me, mut mu, mut mv) = (0.0, 0.0, 0.0, 0.0);
-        for b in 0..n {
-            for a in 0..n {
-                let x = x0 + (a as f64 + 0.5) / n as f64 * g.dx;
-                let y = y0 + (b as f64 + 0.5) / n as f64 * g.dy;
-                let (rho, e, u, v) = point_state(spec_at(scene, x, y), eos, x, y);
-                m += rho;
-                me += rho * e;
-                mu += rho * u;
-                mv += rho * v;
-            }
-        }
-        (m, me, mu, mv)
-    };
     let cnt = (n * n) as f64;
+    let multi = is_multi_material(scene);
+    let mut mats = multi.then(|| {
+        let names = scene.materials.iter().map(|m| m.name.clone()).collect();
+        let pmin = scene.materials.iter().map(|m| m.min_pressure).collect();
+        let mut ms = MaterialState::new(g, names, eos.to_vec(), pmin);
+        ms.plic = scene.numerics.interface == "plic";
+        ms
+    });
     for j in 0..g.ny as isize {
         for i in 0..g.nx as isize {
-            let (m, me, _, _) = sample(g.xn(i), g.yn(j));
+            let sm = sample(scene, eos, g, n, g.xn(i), g.yn(j));
             let k = g.c(i, j);
-            st.density0[k] = m / cnt;
-            st.energy0[k] = me / m;
+            let (mass, energy): (f64, f64) = (sm.mass.iter().sum(), sm.energy.iter().sum());
+            st.density0[k] = mass / cnt;
+            st.energy0[k] = if mass > 0.0 { energy / mass } else { 0.0 };
+            if let Some(ms) = mats.as_mut() {
+                for m in 0..eos.len() {
+                    if sm.count[m] > 0.0 {
+                        ms.vf0[m][k] = sm.count[m] / cnt;
+                        ms.rho0[m][k] = sm.mass[m] / sm.count[m];
+                        ms.e0[m][k] = sm.energy[m] / sm.mass[m];
+                    } else {
+                        // Absent: keep a reference state so that a later arrival has
+                        // sensible neighbours to read.
+                        ms.rho0[m][k] = eos[m].reference_density();
+                    }
+                }
+            }
         }
     }
     for j in 0..=g.ny as isize {
         for i in 0..=g.nx as isize {
-            let (m, _, mu, mv) = sample(g.xn(i) - 0.5 * g.dx, g.yn(j) - 0.5 * g.dy);
+            let sm = sample(scene, eos, g, n, g.xn(i) - 0.5 * g.dx, g.yn(j) - 0.5 * g.dy);
+            let mass: f64 = sm.mass.iter().sum();
             let k = g.n(i, j);
-            st.xvel0[k] = mu / m;
-            st.yvel0[k] = mv / m;
+            if mass > 0.0 {
+                st.xvel0[k] = sm.mom.0 / mass;
+                st.yvel0[k] = sm.mom.1 / mass;
+            }
         }
     }
     for dep in &scene.initial.energy_deposits {
-        deposit(&mut st, g, dep);
+        deposit(&mut st, mats.as_mut(), g, dep);
     }
-    st
+    (st, mats)
 }
 
-fn deposit(st: &mut State, g: &Grid, dep: &crate::config::EnergyDeposit) {
+fn deposit(st: &mut State, mut mats: Option<&mut MaterialState>, g: &Grid, dep: &crate::config::EnergyDeposit) {
     let mut cells = Vec::new();
     let mut nearest = ((0isize, 0isize), f64::INFINITY);
     for j in 0..g.ny as isize {
@@ -151,22 +205,27 @@ fn deposit(st: &mut State, g: &Grid, dep: &crate::config::EnergyDeposit) {
     }
     let mass: f64 = cells.iter().map(|&(i, j)| st.density0[g.c(i, j)] * g.cell_volume()).sum();
     for (i, j) in cells {
-        st.energy0[g.c(i, j)] += dep.energy / mass;
+        let k = g.c(i, j);
+        st.energy0[k] += dep.energy / mass;
+        if let Some(ms) = mats.as_deref_mut() {
+            for m in 0..ms.count() {
+                ms.e0[m][k] += dep.energy / mass;
+            }
+        }
     }
 }
 
 /// The solver for a scene, ready to run.
 pub fn solver(scene: &Scene) -> Solver {
     let g = grid(scene);
-    let eos = eos(&scene.materials[0].eos);
-    let state = initial_state(scene, &g, &eos);
-    Solver::new(state, eos, Boundaries::from_scene(&scene.boundary), params(scene))
+    let eos: Vec<Eos> = scene.materials.iter().map(|m| eos(&m.eos)).collect();
+    let (state, mats) = initial_state(scene, &g, &eos);
+    Solver::new(state, eos[0].clone(), mats, Boundaries::from_scene(&scene.boundary), params(scene))
 }
 
 /// Names of the stages a scene's cycle runs.
 pub fn solver_stage_names(scene: &Scene) -> Vec<&'static str> {
-    let p = params(scene);
-    crate::hydro::stage_list(&p).iter().map(|s| s.name()).collect()
+    solver(scene).stages().iter().map(|s| s.name()).collect()
 }
 
 /// The derived set-up of a scene, as `mesoshock check` prints it.

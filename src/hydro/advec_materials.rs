@@ -1,0 +1,181 @@
+//! Stage `advec_materials`: one directional sweep of the multi-material remap.
+//! Each material's share of a face's volume flux comes from its PLIC half-plane
+//! inside the donor strip next to the face (`interface`); pure donors give their one
+//! material the whole flux (the fast path). Mass and energy of a material move with
+//! its own volume flux, at its own density and energy: second-order (superbee) where
+//! upwind, donor and downwind cells are all pure in that material, first-order donor
+//! values next to interfaces, which keeps each material's density bounded.
+
+use super::advec_cell::{donor_cells, extents, spans, sweep_volumes};
+use super::interface::{HalfPlane, youngs_normal};
+use super::kernel::{par_fill, par_fill_n, superbee_slope};
+use super::materials::{F_EPS, MaterialState};
+use super::{Direction, Workspace};
+use crate::grid::{GHOST, Grid};
+use rayon::prelude::*;
+
+/// A cell counts as pure in a material above this fraction.
+const PURE: f64 = 1.0 - 1e-9;
+
+/// Fraction of phase `n` (materials, then void at index M) in cell `k`.
+#[inline(always)]
+fn phase_fraction(vf: &[Vec<f64>], n: usize, k: usize) -> f64 {
+    if n < vf.len() { vf[n][k] } else { (1.0 - vf.iter().map(|v| v[k]).sum::<f64>()).max(0.0) }
+}
+
+/// Youngs reconstruction of every phase in every mixed cell.
+fn reconstruct(g: &Grid, mats: &mut MaterialState) {
+    let s = g.stride();
+    let gi = GHOST as isize;
+    let (ir, jr) = ((-gi + 1, g.nx as isize + gi - 2), (-gi + 1, g.ny as isize + gi - 2));
+    let vf = &mats.vf1;
+    let phases = vf.len() + 1;
+    let aspect = g.dy / g.dx;
+    mats.mixed.par_chunks_mut(s).enumerate().for_each(|(r, row)| {
+        let j = Grid::row_of(r);
+        if j < jr.0 || j > jr.1 {
+            return;
+        }
+        for i in ir.0..=ir.1 {
+            let k = g.idx(i, j);
+            let present = (0..phases).filter(|&n| phase_fraction(vf, n, k) > F_EPS).count();
+            row[(i + gi) as usize] = u8::from(present > 1);
+        }
+    });
+    let mixed = &mats.mixed;
+    for (n, planes) in mats.planes.iter_mut().enumerate() {
+        planes.par_chunks_mut(s).enumerate().for_each(|(r, row)| {
+            let j = Grid::row_of(r);
+            if j < jr.0 || j > jr.1 {
+                return;
+            }
+            for i in ir.0..=ir.1 {
+                let k = g.idx(i, j);
+                if mixed[k] == 0 {
+                    continue;
+                }
+                let f = phase_fraction(vf, n, k);
+                let mut block = [[0.0; 3]; 3];
+                for (r3, dj) in (-1..=1).enumerate() {
+                    for (c3, di) in (-1..=1).enumerate() {
+                        block[r3][c3] = phase_fraction(vf, n, (k as isize + dj * s as isize + di) as usize);
+                    }
+                }
+                let (nx, ny) = youngs_normal(block, g.dx, g.dy).unwrap_or((1.0, 0.0));
+                row[(i + gi) as usize] = HalfPlane::fit(nx, ny, aspect, f);
+            }
+        });
+    }
+}
+
+/// Share of phase `m` in the donor strip of width `w` (fraction of the cell) at the
+/// high (`high = true`) or low side of the donor along `dir`.
+#[inline]
+fn strip_share(mats: &MaterialState, dir: Direction, m: usize, k: usize, w: f64, high: bool) -> f64 {
+    if !mats.plic {
+        return phase_fraction(&mats.vf1, m, k);
+    }
+    let (lo, hi) = if high { (1.0 - w, 1.0) } else { (0.0, w) };
+    let area = |n: usize| {
+        let p = &mats.planes[n][k];
+        match dir {
+            Direction::X => p.area_in(lo, hi, 0.0, 1.0),
+            Direction::Y => p.area_in(0.0, 1.0, lo, hi),
+        }
+    };
+    let phases = mats.vf1.len() + 1;
+    let mut total = 0.0;
+    let mut mine = 0.0;
+    for n in 0..phases {
+        if phase_fraction(&mats.vf1, n, k) > F_EPS {
+            let a = area(n);
+            total += a;
+            if n == m {
+                mine = a;
+            }
+        }
+    }
+    if total > 0.0 { mine / total } else { phase_fraction(&mats.vf1, m, k) }
+}
+
+/// One sweep of all materials; leaves the total mass flux in `ws.mass_flux` and the
+/// cell means in `rho_cell`, `e_cell` (post-sweep).
+pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut MaterialState, ws: &mut Workspace, rho_cell: &mut [f64], e_cell: &mut [f64]) {
+    let d = dir.offset(g);
+    let (na, nc) = extents(g, dir);
+    sweep_volumes(g, dir, first, ws);
+    if mats.plic {
+        reconstruct(g, mats);
+    }
+    let along_flux = match dir {
+        Direction::X => &ws.vol_flux_x,
+        Direction::Y => &ws.vol_flux_y,
+    };
+    let pre = &ws.pre_vol;
+    let (fr, jr) = spans(dir, (-1, na + 1), (-1, nc));
+
+    for m in 0..mats.count() {
+        let mut vflux = std::mem::take(&mut mats.vflux[m]);
+        let mut mflux = std::mem::take(&mut mats.mflux[m]);
+        let mut eflux = std::mem::take(&mut mats.eflux[m]);
+        {
+            let mats_ref = &*mats;
+            let (vf, rho, e) = (&mats_ref.vf1[m], &mats_ref.rho1[m], &mats_ref.e1[m]);
+            par_fill_n(g, [&mut vflux, &mut mflux, &mut eflux], fr, jr, |k, _, _| {
+                let flux = along_flux[k];
+                let (dn, up, dw) = donor_cells(k, flux, d);
+                let fd = vf[dn];
+                if fd <= F_EPS || flux == 0.0 {
+                    return [0.0, 0.0, 0.0];
+                }
+                let w = (flux.abs() / pre[dn]).min(1.0);
+                let share = if fd >= PURE { 1.0 } else { strip_share(mats_ref, dir, m, dn, w, flux > 0.0) };
+                let vm = (flux * share).clamp(-fd * pre[dn], fd * pre[dn]);
+                let smooth = fd >= PURE && vf[up] >= PURE && vf[dw] >= PURE;
+                let rho_f = if smooth { rho[dn] + 0.5 * (1.0 - w) * superbee_slope(rho[up], rho[dn], rho[dw]) } else { rho[dn] };
+                let mass = vm * rho_f;
+                let mm = rho[dn] * fd * pre[dn];
+                let sm = if mm > 0.0 { (mass.abs() / mm).min(1.0) } else { 0.0 };
+                let e_f = if smooth { e[dn] + 0.5 * (1.0 - sm) * superbee_slope(e[up], e[dn], e[dw]) } else { e[dn] };
+                [vm, mass, mass * e_f]
+            });
+        }
+        mats.vflux[m] = vflux;
+        mats.mflux[m] = mflux;
+        mats.eflux[m] = eflux;
+    }
+    {
+        let mf = &mats.mflux;
+        par_fill(g, &mut ws.mass_flux, fr, jr, |k, _, _| mf.iter().map(|a| a[k]).sum());
+    }
+
+    // Per-material update of volume, mass and energy on interior cells.
+    let post = &ws.post_vol;
+    let du = d as usize;
+    let (ir, jr2) = spans(dir, (0, na - 1), (0, nc - 1));
+    for m in 0..mats.count() {
+        let [t0, t1, t2] = &mut mats.tmp;
+        {
+            let (vf, rho, e) = (&mats.vf1[m], &mats.rho1[m], &mats.e1[m]);
+            let (fv, fm, fe) = (&mats.vflux[m], &mats.mflux[m], &mats.eflux[m]);
+            par_fill_n(g, [&mut *t0, &mut *t1, &mut *t2], ir, jr2, |k, _, _| {
+                let v_pre = vf[k] * pre[k];
+                let m_pre = rho[k] * v_pre;
+                let v = v_pre + fv[k] - fv[k + du];
+                let mass = m_pre + fm[k] - fm[k + du];
+                let en = e[k] * m_pre + fe[k] - fe[k + du];
+                // Only a round-off negative remainder is dropped; tiny fractions are
+                // kept (they are inert: the EOS skips fractions below F_EPS), so
+                // volume and mass are conserved to round-off.
+                if v <= 0.0 || mass <= 0.0 {
+                    return [0.0, rho[k], e[k]];
+                }
+                [v / post[k], mass / v, en / mass]
+            });
+        }
+        std::mem::swap(&mut mats.vf1[m], t0);
+        std::mem::swap(&mut mats.rho1[m], t1);
+        std::mem::swap(&mut mats.e1[m], t2);
+    }
+    mats.means_level1(g, rho_cell, e_cell);
+}

@@ -1,0 +1,257 @@
+//! Several materials in one grid (PHYSICS.md §2): per-material volume fraction,
+//! density and specific internal energy in every cell, void as a massless phase
+//! (its fraction is what the materials leave, 1 − Σ f_m), per-material pressure and
+//! sound speed from each material's own EOS, and the mixed-cell closure of the
+//! Lagrangian step.
+//!
+//! Closure (`mixed_pdv`): the cell's volume change goes to its materials at equal
+//! volumetric strain (iSALE/SALEc default, §2.3a). Where the cell holds void, a
+//! compression first closes the void (gaps close before rock is squeezed) and an
+//! expansion goes to the materials while their partial pressure is positive, else
+//! into the void. Each material's energy changes by −(P_m + q) ΔV_m, so it stays on
+//! its own isentrope. In void-free cells this is exactly compatible with the nodal
+//! forces (which use the partial pressure Σ f_m P_m); in cells with void the
+//! difference is the work of the void phase and shows in the reported energy drift.
+//!
+//! Tension (`insert_void`): a material with a minimum pressure P_min that falls below
+//! it is compacted at constant mass and specific energy until P_m = P_min; the
+//! volume it gives up becomes void (SALEc `calculate_state_correct`). This is how
+//! spall and free surfaces open space in the grid.
+
+use super::kernel::{par_fill2, par_fill_n};
+use crate::eos::{EquationOfState, Eos};
+use crate::grid::Grid;
+
+/// Volume fraction below which a material counts as absent.
+pub const F_EPS: f64 = 1e-12;
+
+/// Per-material fields at the start of the cycle (`0`) and during the step (`1`).
+pub struct MaterialState {
+    pub names: Vec<String>,
+    pub eos: Vec<Eos>,
+    /// Minimum (most tensile) pressure of each material (Pa), if it can fail.
+    pub min_pressure: Vec<Option<f64>>,
+    pub vf0: Vec<Vec<f64>>,
+    pub rho0: Vec<Vec<f64>>,
+    pub e0: Vec<Vec<f64>>,
+    pub vf1: Vec<Vec<f64>>,
+    pub rho1: Vec<Vec<f64>>,
+    pub e1: Vec<Vec<f64>>,
+    /// Per-material pressure (Pa) and sound speed (m/s).
+    pub p: Vec<Vec<f64>>,
+    pub c: Vec<Vec<f64>>,
+    /// Scratch of cell shape (per call).
+    pub tmp: [Vec<f64>; 3],
+    /// Tension events (void insertions) so far.
+    pub void_insertions: u64,
+    /// PLIC half-planes of each phase (materials, then void) in mixed cells.
+    pub planes: Vec<Vec<super::interface::HalfPlane>>,
+    /// Mixed-cell flags of the current sweep (1 = more than one phase present).
+    pub mixed: Vec<u8>,
+    /// Per-material face fluxes of the current sweep: volume (m²), mass (kg/m),
+    /// energy (J/m), positive along +x / +y. Kept for the material-flux tracers.
+    pub vflux: Vec<Vec<f64>>,
+    pub mflux: Vec<Vec<f64>>,
+    pub eflux: Vec<Vec<f64>>,
+    /// Youngs PLIC (true) or donor-cell fractions (false) for mixed donors.
+    pub plic: bool,
+}
+
+impl MaterialState {
+    /// Zeroed per-material arrays on `g`.
+    pub fn new(g: &Grid, names: Vec<String>, eos: Vec<Eos>, min_pressure: Vec<Option<f64>>) -> Self {
+        let m = names.len();
+        let z = || (0..m).map(|_| vec![0.0; g.len()]).collect::<Vec<_>>();
+        Self {
+            names,
+            eos,
+            min_pressure,
+            vf0: z(),
+            rho0: z(),
+            e0: z(),
+            vf1: z(),
+            rho1: z(),
+            e1: z(),
+            p: z(),
+            c: z(),
+            tmp: [vec![0.0; g.len()], vec![0.0; g.len()], vec![0.0; g.len()]],
+            void_insertions: 0,
+            planes: (0..=m).map(|_| vec![super::interface::HalfPlane { nx: 0.0, ny: 0.0, d: 0.0 }; g.len()]).collect(),
+            mixed: vec![0; g.len()],
+            vflux: z(),
+            mflux: z(),
+            eflux: z(),
+            plic: true,
+        }
+    }
+
+    pub fn count(&self) -> usize {
+        self.names.len()
+    }
+
+    /// Per-material P, c (level `0` fields) and the cell's partial pressure
+    /// Σ f_m P_m and sound speed max_m c_m (over present materials).
+    pub fn eos(&mut self, g: &Grid, p_cell: &mut [f64], c_cell: &mut [f64]) {
+        let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
+        for m in 0..self.count() {
+            let (vf, rho, e, eos) = (&self.vf0[m], &self.rho0[m], &self.e0[m], &self.eos[m]);
+            crate::with_eos!(eos, model => par_fill2(g, &mut self.p[m], &mut self.c[m], all.0, all.1, |k, _, _| {
+                if vf[k] > F_EPS { model.pressure_sound(rho[k], e[k]) } else { (0.0, 0.0) }
+            }));
+        }
+        let (vf, p, c) = (&self.vf0, &self.p, &self.c);
+        par_fill2(g, p_cell, c_cell, all.0, all.1, |k, _, _| partial_pressure(vf, p, c, k));
+    }
+
+    /// Tension cut-off by void insertion; returns how many cells failed.
+    pub fn insert_void(&mut self, g: &Grid) -> u64 {
+        let mut events = 0;
+        let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
+        for m in 0..self.count() {
+            let Some(pmin) = self.min_pressure[m] else { continue };
+            let (vf, rho, e, p, eos) = (&self.vf0[m], &self.rho0[m], &self.e0[m], &self.p[m], &self.eos[m]);
+            let failing = (0..g.ny as isize).flat_map(|j| (0..g.nx as isize).map(move |i| (i, j))).filter(|&(i, j)| {
+                let k = g.c(i, j);
+                vf[k] > F_EPS && p[k] < pmin
+            });
+            let cells: Vec<usize> = failing.map(|(i, j)| g.c(i, j)).collect();
+            if cells.is_empty() {
+                continue;
+            }
+            events += cells.len() as u64;
+            let [t0, t1, t2] = &mut self.tmp;
+            t0.copy_from_slice(vf);
+            t1.copy_from_slice(rho);
+            t2.copy_from_slice(p);
+            let _ = all;
+            for &k in &cells {
+                let rho_new = relax_to_pressure(eos, rho[k], e[k], pmin);
+                t0[k] = vf[k] * rho[k] / rho_new;
+                t1[k] = rho_new;
+                t2[k] = pmin;
+            }
+            std::mem::swap(&mut self.vf0[m], t0);
+            std::mem::swap(&mut self.rho0[m], t1);
+            std::mem::swap(&mut self.p[m], t2);
+        }
+        self.void_insertions += events;
+        events
+    }
+
+    /// Recomputes the cell's partial pressure and sound speed from per-material values.
+    pub fn cell_pressure(&self, g: &Grid, level1: bool, p_cell: &mut [f64], c_cell: &mut [f64]) {
+        let vf = if level1 { &self.vf1 } else { &self.vf0 };
+        par_fill2(g, p_cell, c_cell, (0, g.nx as isize - 1), (0, g.ny as isize - 1), |k, _, _| partial_pressure(vf, &self.p, &self.c, k));
+    }
+
+    /// Mixed-cell Lagrangian update (module docs): from level `0` and the cell volume
+    /// change `dv` (m² per unit depth) to level `1`, with fractions relative to the
+    /// Lagrangian cell volume V + ΔV. `p_m` are the pressures used for the work.
+    /// `work` (J/m per cell, e.g. of anti-hourglass forces) is shared as the same
+    /// specific heat by the cell's materials (`rho_cell`: the mean density).
+    pub fn mixed_pdv(&mut self, g: &Grid, dv: &[f64], q: &[f64], work: Option<&[f64]>, rho_cell: &[f64]) {
+        let vol = g.cell_volume();
+        let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
+        for m in 0..self.count() {
+            let (vf0, p) = (&self.vf0, &self.p);
+            let (rho, e) = (&self.rho0[m], &self.e0[m]);
+            par_fill_n(g, [&mut self.rho1[m], &mut self.e1[m], &mut self.vf1[m]], all.0, all.1, |k, _, _| {
+                let vm = vf0[m][k] * vol;
+                let dvk = dv[k];
+                if vm <= F_EPS * vol {
+                    return [rho[k], e[k], vm / (vol + dvk)];
+                }
+                let share = material_share(vf0, p, k, m, vol, dvk);
+                let vnew = (vm + share).max(0.5 * vm);
+                let dvm = vnew - vm;
+                let heat = work.map_or(0.0, |w| if rho_cell[k] > 0.0 { w[k] / (rho_cell[k] * vol) } else { 0.0 });
+                [rho[k] * vm / vnew, e[k] + heat - (p[m][k] + q[k]) * dvm / (rho[k] * vm), vnew / (vol + dvk)]
+            });
+        }
+    }
+
+    /// Per-material P, c at level `1` (after the predictor).
+    pub fn eos_level1(&mut self, g: &Grid) {
+        let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
+        for m in 0..self.count() {
+            let (vf, rho, e, eos) = (&self.vf1[m], &self.rho1[m], &self.e1[m], &self.eos[m]);
+            crate::with_eos!(eos, model => par_fill2(g, &mut self.p[m], &mut self.c[m], all.0, all.1, |k, _, _| {
+                if vf[k] > F_EPS { model.pressure_sound(rho[k], e[k]) } else { (0.0, 0.0) }
+            }));
+        }
+    }
+
+    /// Cell mean density and specific energy from level-`1` materials.
+    pub fn means_level1(&self, g: &Grid, rho_cell: &mut [f64], e_cell: &mut [f64]) {
+        let (vf, rho, e) = (&self.vf1, &self.rho1, &self.e1);
+        par_fill2(g, rho_cell, e_cell, (0, g.nx as isize - 1), (0, g.ny as isize - 1), |k, _, _| {
+            let (mut m, mut me) = (0.0, 0.0);
+            for n in 0..vf.len() {
+                let mass = vf[n][k] * rho[n][k];
+                m += mass;
+                me += mass * e[n][k];
+            }
+            (m, if m > 0.0 { me / m } else { 0.0 })
+        });
+    }
+
+    /// True where the cell holds void (fraction above `F_EPS`), level `0`.
+    pub fn void_fraction0(&self, k: usize) -> f64 {
+        (1.0 - self.vf0.iter().map(|v| v[k]).sum::<f64>()).max(0.0)
+    }
+
+    /// Swaps levels after the remap.
+    pub fn reset(&mut self) {
+        std::mem::swap(&mut self.vf0, &mut self.vf1);
+        std::mem::swap(&mut self.rho0, &mut self.rho1);
+        std::mem::swap(&mut self.e0, &mut self.e1);
+    }
+}
+
+/// Σ f_m P_m and max c_m over the materials present in cell `k`.
+#[inline]
+fn partial_pressure(vf: &[Vec<f64>], p: &[Vec<f64>], c: &[Vec<f64>], k: usize) -> (f64, f64) {
+    let (mut pc, mut cc) = (0.0, 0.0f64);
+    for m in 0..vf.len() {
+        if vf[m][k] > F_EPS {
+            pc += vf[m][k] * p[m][k];
+            cc = cc.max(c[m][k]);
+        }
+    }
+    (pc, cc)
+}
+
+/// Volume change of material `m` in cell `k` under the closure of the module docs.
+#[inline]
+fn material_share(vf: &[Vec<f64>], p: &[Vec<f64>], k: usize, m: usize, vol: f64, dv: f64) -> f64 {
+    let fsum: f64 = vf.iter().map(|v| v[k]).sum();
+    let fvoid = 1.0 - fsum;
+    if fvoid <= 1e-9 {
+        return vf[m][k] / fsum * dv;
+    }
+    if dv < 0.0 {
+        let rest = dv + (-dv).min(fvoid * vol);
+        vf[m][k] / fsum * rest
+    } else {
+        let pm: f64 = (0..vf.len()).map(|n| vf[n][k] * p[n][k]).sum();
+        if pm > 0.0 { vf[m][k] / fsum * dv } else { 0.0 }
+    }
+}
+
+/// Density at which the material reaches pressure `pmin` at specific energy `e`,
+/// starting from `rho` where P < pmin (bisection on a doubling bracket).
+fn relax_to_pressure(eos: &Eos, rho: f64, e: f64, pmin: f64) -> f64 {
+    let (mut lo, mut hi) = (rho, rho);
+    for _ in 0..60 {
+        hi *= 1.1;
+        if eos.pressure_sound(hi, e).0 >= pmin {
+            break;
+        }
+        lo = hi;
+    }
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if eos.pressure_sound(mid, e).0 < pmin { lo = mid } else { hi = mid }
+    }
+    hi
+}
