@@ -9,7 +9,10 @@ use mesoshock::hydro::Solver;
 use mesoshock::setup;
 
 fn solver(text: &str, overrides: &[&str]) -> Solver {
-    let ov: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    let mut ov: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    if let Ok(extra) = std::env::var("MAT_SET") {
+        ov.extend(extra.split(';').map(String::from));
+    }
     setup::solver(&parse_scene(text, "test.toml", &ov).unwrap())
 }
 
@@ -72,4 +75,232 @@ fn disk_keeps_its_volume_and_shape() {
     assert!(dv_donor.abs() < 1e-9, "donor-cell volume error {dv_donor}");
     assert!(wrong_plic < 0.05, "PLIC misplaced area {wrong_plic}");
     assert!(wrong_plic < 0.5 * wrong_donor);
+}
+
+/// Water (stiffened gas γ 4.4, P∞ 6e8 Pa, ρ 1000, P 1e9) against air (γ 1.4, ρ 50,
+/// P 1e5) against the exact Riemann solution.
+#[test]
+fn water_air_shock_tube() {
+    water_air("equal_strain");
+    water_air("pressure_relaxation");
+}
+
+fn water_air(closure: &str) {
+    let text = r#"
+[grid]
+cells = [400, 2]
+size = [1.0, 0.005]
+[time]
+end = 2.0e-4
+[boundary]
+x_low = "outflow"
+x_high = "outflow"
+[[materials]]
+name = "water"
+eos = { type = "stiffened_gas", gamma = 4.4, p_inf = 6.0e8, rho_ref = 1000.0 }
+[[materials]]
+name = "air"
+eos = { type = "ideal_gas", gamma = 1.4 }
+[initial.background]
+material = "air"
+density = 50.0
+pressure = 1.0e5
+[[initial.regions]]
+half_plane = { normal = [1.0, 0.0], offset = 0.7 }
+state = { material = "water", density = 1000.0, pressure = 1.0e9 }
+"#;
+    let closure_set = format!("numerics.mixed_cell_closure=\"{closure}\"");
+    let mut s = solver(text, &[closure_set.as_str()]);
+    let sol = riemann::RiemannSolution::solve(
+        riemann::GasState { rho: 1000.0, u: 0.0, p: 1e9, gamma: 4.4, p_inf: 6e8 },
+        riemann::GasState { rho: 50.0, u: 0.0, p: 1e5, gamma: 1.4, p_inf: 0.0 },
+    )
+    .unwrap();
+    let g = s.state.grid.clone();
+    let jump = 1e9 - 1e5;
+    let mut worst: f64 = 0.0;
+    while s.state.time < 2.0e-4 {
+        s.cycle(2.0e-4, false).unwrap();
+        if s.state.cycle < 20 {
+            continue;
+        }
+        // Pressure in the two cells either side of the computed interface, against
+        // the exact solution's cell average there (early on the rarefaction tail and
+        // the air shock are only a few cells away).
+        let vf = &s.materials.as_ref().unwrap().vf0[0];
+        let ic = (0..g.nx as isize).find(|&i| vf[g.c(i, 1)] < 0.5).unwrap();
+        let p = s.pressure();
+        let t = s.state.time;
+        let mut now: f64 = 0.0;
+        let x_shock = 0.7 + sol.right_shock_speed().unwrap() * t;
+        for i in (ic - 2).max(0)..(ic + 2).min(g.nx as isize) {
+            // A cell the smeared air shock still overlaps measures the shock, not the
+            // contact: skip cells within three cells of the exact shock.
+            if (g.xc(i) - x_shock).abs() < 3.0 * g.dx {
+                continue;
+            }
+            let exact: f64 = (0..16).map(|q| sol.sample((g.xn(i) + (q as f64 + 0.5) / 16.0 * g.dx - 0.7) / t).p).sum::<f64>() / 16.0;
+            now = now.max((p[g.nx + i as usize] - exact).abs());
+        }
+        if std::env::var("TRACE").is_ok() && s.state.cycle % 20 == 0 {
+            eprintln!("cycle {} t {:.3e} dev {:.3e}", s.state.cycle, s.state.time, now);
+        }
+        worst = worst.max(now);
+    }
+    let vf = &s.materials.as_ref().unwrap().vf0[0];
+    let mut x_int = f64::NAN;
+    for i in 0..g.nx as isize - 1 {
+        let (a, b) = (vf[g.c(i, 1)], vf[g.c(i + 1, 1)]);
+        if a >= 0.5 && b < 0.5 {
+            x_int = g.xc(i) + (a - 0.5) / (a - b) * g.dx;
+        }
+    }
+    let exact = 0.7 + sol.contact_speed() * 2.0e-4;
+    eprintln!(
+        "water–air ({closure}): interface at {x_int:.5} m (exact {exact:.5}, {:.2} cells off); worst |P − P_exact| at the contact after 20 cycles {:.3e} Pa = {:.2} % of the jump",
+        (x_int - exact) / g.dx,
+        worst,
+        100.0 * worst / jump
+    );
+    assert!((x_int - exact).abs() <= 2.0 * g.dx);
+    assert!(worst <= 0.01 * jump);
+}
+
+/// Aluminium flyer (2 mm, 700 m/s) onto copper (pyKO test 1, hydrodynamic): the
+/// impedance match gives u_p = 209.2 m/s, P = 7.867 GPa (DATA.md §4).
+#[test]
+fn aluminium_onto_copper_impedance_match() {
+    let text = r#"
+[grid]
+cells = [500, 2]
+size = [0.005, 2e-5]
+[time]
+end = 0.25e-6
+[boundary]
+x_low = "outflow"
+x_high = "outflow"
+[[materials]]
+name = "aluminium"
+eos = { type = "mie_gruneisen", rho0 = 2700.0, c0 = 5200.0, s = 1.5, gamma0 = 2.0, cv = 900.0 }
+[[materials]]
+name = "copper"
+eos = { type = "mie_gruneisen", rho0 = 8930.0, c0 = 3900.0, s = 1.49, gamma0 = 1.99, cv = 385.0 }
+[initial.background]
+material = "copper"
+density = 8930.0
+pressure = 0.0
+[[initial.regions]]
+half_plane = { normal = [1.0, 0.0], offset = 0.002 }
+state = { material = "aluminium", density = 2700.0, pressure = 0.0, velocity = [700.0, 0.0] }
+"#;
+    let mut s = solver(text, &[]);
+    s.run_until(0.25e-6).unwrap();
+    let g = s.state.grid.clone();
+    let p = s.pressure();
+    let (mut ps, mut us, mut n) = (0.0, 0.0, 0.0);
+    for i in 0..g.nx as isize {
+        let x = g.xc(i);
+        if x > 0.0009 && x < 0.00285 {
+            ps += p[g.nx + i as usize];
+            us += s.state.xvel0[g.n(i, 1)];
+            n += 1.0;
+        }
+    }
+    let (pm, um) = (ps / n, us / n);
+    eprintln!("Al → Cu 700 m/s: P = {:.4} GPa (impedance match 7.867), u_p = {um:.2} m/s (209.2)", pm / 1e9);
+    assert!((pm - 7.867e9).abs() < 0.02 * 7.867e9);
+    assert!((um - 209.2).abs() < 0.02 * 209.2);
+}
+
+const AL: &str = r#"
+[[materials]]
+name = "aluminium"
+eos = { type = "mie_gruneisen", rho0 = 2703.0, c0 = 5350.0, s = 1.34, gamma0 = 2.0, cv = 900.0 }
+"#;
+
+/// A plate flying through void keeps its mass and its speed.
+#[test]
+fn plate_flies_through_void() {
+    let text = format!(
+        r#"
+[grid]
+cells = [400, 2]
+size = [0.008, 4e-5]
+[time]
+end = 4.0e-6
+[boundary]
+x_low = "outflow"
+x_high = "outflow"
+{AL}
+[initial.background]
+material = "void"
+[[initial.regions]]
+rect = {{ x = [0.001, 0.003], y = [-1.0, 1.0] }}
+state = {{ material = "aluminium", density = 2703.0, pressure = 0.0, velocity = [500.0, 0.0] }}
+"#
+    );
+    let mut s = solver(&text, &[]);
+    let t0 = s.totals();
+    s.run_until(4.0e-6).unwrap();
+    let t1 = s.totals();
+    let g = s.state.grid.clone();
+    // Centre of mass of the plate.
+    let vf = &s.materials.as_ref().unwrap().vf0[0];
+    let rho = &s.materials.as_ref().unwrap().rho0[0];
+    let (mut m, mut mx) = (0.0, 0.0);
+    for i in 0..g.nx as isize {
+        let k = g.c(i, 0);
+        m += vf[k] * rho[k];
+        mx += vf[k] * rho[k] * g.xc(i);
+    }
+    let xcm = mx / m;
+    let v = t1.momentum_x / t1.mass;
+    eprintln!("plate in void: mass drift {:.1e}, speed {v:.4} m/s (500), centre of mass at {xcm:.6} m (exact {:.6})", (t1.mass - t0.mass) / t0.mass, 0.002 + 500.0 * 4e-6);
+    assert!(((t1.mass - t0.mass) / t0.mass).abs() < 1e-12);
+    assert!((v - 500.0).abs() < 1e-6 * 500.0);
+    assert!((xcm - 0.004).abs() < 0.5 * g.dx);
+}
+
+/// Al onto Al at 500 m/s with void behind the target: the shock reaches the free
+/// surface and the surface moves off at twice the particle velocity (2 u_p = 500 m/s).
+#[test]
+fn free_surface_doubles_the_particle_velocity() {
+    let text = format!(
+        r#"
+[grid]
+cells = [800, 2]
+size = [0.008, 2e-5]
+[time]
+end = 0.6e-6
+[boundary]
+x_low = "outflow"
+x_high = "outflow"
+{AL}
+[initial.background]
+material = "void"
+[[initial.regions]]
+rect = {{ x = [0.001, 0.003], y = [-1.0, 1.0] }}
+state = {{ material = "aluminium", density = 2703.0, pressure = 0.0, velocity = [500.0, 0.0] }}
+[[initial.regions]]
+rect = {{ x = [0.003, 0.005], y = [-1.0, 1.0] }}
+state = {{ material = "aluminium", density = 2703.0, pressure = 0.0 }}
+"#
+    );
+    let mut s = solver(&text, &[]);
+    s.run_until(0.6e-6).unwrap();
+    let g = s.state.grid.clone();
+    let vf = &s.materials.as_ref().unwrap().vf0[0];
+    let surface = (0..g.nx as isize).rev().find(|&i| vf[g.c(i, 0)] > 0.5).unwrap();
+    // Mean node velocity of the released layer: 0.1–0.4 mm behind the free surface.
+    let (mut us, mut n) = (0.0, 0.0);
+    for i in 0..=surface {
+        let depth = g.xn(surface) - g.xn(i);
+        if depth > 1e-4 && depth < 4e-4 {
+            us += s.state.xvel0[g.n(i, 0)];
+            n += 1.0;
+        }
+    }
+    let v = us / n;
+    eprintln!("free surface: released layer moves at {v:.1} m/s (2 u_p = 500), surface at {:.5} m", g.xn(surface));
+    assert!((v - 500.0).abs() < 0.03 * 500.0);
 }

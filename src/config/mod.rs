@@ -111,6 +111,15 @@ pub struct Numerics {
     /// for comparison).
     #[serde(default = "default_interface")]
     pub interface: String,
+    /// Mixed-cell closure: `"equal_strain"` (every material of a cell takes the same
+    /// volumetric strain) or `"pressure_relaxation"` (then relaxed towards a common
+    /// pressure, PHYSICS.md §2.3b).
+    #[serde(default = "default_closure")]
+    pub mixed_cell_closure: String,
+}
+
+fn default_closure() -> String {
+    "equal_strain".into()
 }
 
 fn default_interface() -> String {
@@ -137,7 +146,7 @@ fn default_subsamples() -> u32 {
 
 impl Default for Numerics {
     fn default() -> Self {
-        Self { viscosity_linear: default_avis(), viscosity_quadratic: default_avis2(), hourglass: 0.0, init_subsamples: default_subsamples(), first_sweep: default_sweep(), remap_ke_fix: true, interface: default_interface() }
+        Self { viscosity_linear: default_avis(), viscosity_quadratic: default_avis2(), hourglass: 0.0, init_subsamples: default_subsamples(), first_sweep: default_sweep(), remap_ke_fix: true, interface: default_interface(), mixed_cell_closure: default_closure() }
     }
 }
 

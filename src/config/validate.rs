@@ -71,6 +71,10 @@ pub fn validate(s: &Scene) -> Check {
         return fail("numerics.interface", format!("value \"{}\" must be \"plic\" or \"donor_cell\"", n.interface));
     }
 
+    if n.mixed_cell_closure != "equal_strain" && n.mixed_cell_closure != "pressure_relaxation" {
+        return fail("numerics.mixed_cell_closure", format!("value \"{}\" must be \"equal_strain\" or \"pressure_relaxation\"", n.mixed_cell_closure));
+    }
+
     let b = &s.boundary;
     for (axis, lo, hi) in [("x", b.x_low.0, b.x_high.0), ("y", b.y_low.0, b.y_high.0)] {
         let (pl, ph) = (lo == BoundaryKind::Periodic, hi == BoundaryKind::Periodic);

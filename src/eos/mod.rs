@@ -10,6 +10,8 @@ mod isentrope;
 mod mie_gruneisen;
 mod stiffened_gas;
 pub mod tillotson;
+pub mod table;
+pub mod formats;
 
 pub use ideal_gas::IdealGas;
 pub use isentrope::Isentrope;

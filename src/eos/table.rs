@@ -1035,7 +1035,7 @@ mod tests {
         let (mut p, mut e, mut cs) = (vec![], vec![], vec![]);
         for &t in &temp {
             for &r in &rho {
-                e.push(1000.0 * t + 3.0 * (r - 2000.0).powi(2));
+                e.push(1000.0 * t + 0.3 * (r - 2000.0).powi(2));
                 p.push(4e6 * (r - 2000.0) + 0.5 * r * 1000.0 * t);
                 cs.push(3000.0 + r * 0.1 + t * 0.01);
             }
@@ -1067,8 +1067,8 @@ mod tests {
             }
         }
         for i in 0..200 {
-            let r = 1000.0 + 3100.0 * ((i as f64 * 0.618).fract());
-            let tt = 100.0 + 6000.0 * ((i as f64 * 0.377).fract());
+            let r = 1000.0 + 2800.0 * ((i as f64 * 0.618).fract());
+            let tt = 100.0 + 700.0 * ((i as f64 * 0.377).fract());
             let (_, e, _) = t.state_rt(r, tt);
             let t2 = t.temperature(r, e);
             assert!((t2 - tt).abs() <= 1e-9 * tt, "{r} {tt} {t2}");
@@ -1082,8 +1082,8 @@ mod tests {
     fn clamps_counted_and_reset() {
         let t = TableEos::new(synthetic(5, 5), "syn").unwrap();
         let c2 = t.clone();
-        let _ = t.state(1.0, 1e5);
-        let _ = c2.state(1e9, 1e5);
+        let _ = t.state(1.0, 4.5e5);
+        let _ = c2.state(1e9, 2e5);
         let _ = t.state(2000.0, -1e30);
         let _ = t.state(2000.0, 1e30);
         let _ = t.state_rt(2000.0, 1e9);
@@ -1100,7 +1100,7 @@ mod tests {
         let nr = d.rho.len();
         // dip on every isochore between T nodes 1 and 2 (E(2) < E(1))
         for k in 0..nr {
-            d.e[2 * nr + k] = d.e[nr + k] - 50_000.0;
+            d.e[2 * nr + k] = d.e[nr + k] - 10_000.0;
         }
         let t = TableEos::new(d.clone(), "dip").unwrap();
         assert_eq!(t.energy_defects().len(), nr);

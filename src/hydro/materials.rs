@@ -55,6 +55,8 @@ pub struct MaterialState {
     pub eflux: Vec<Vec<f64>>,
     /// Youngs PLIC (true) or donor-cell fractions (false) for mixed donors.
     pub plic: bool,
+    /// Pressure-relaxation iterations after the equal-strain step (0 = off).
+    pub relax_iterations: u32,
 }
 
 impl MaterialState {
@@ -82,6 +84,7 @@ impl MaterialState {
             mflux: z(),
             eflux: z(),
             plic: true,
+            relax_iterations: 0,
         }
     }
 
@@ -198,6 +201,63 @@ impl MaterialState {
     /// True where the cell holds void (fraction above `F_EPS`), level `0`.
     pub fn void_fraction0(&self, k: usize) -> f64 {
         (1.0 - self.vf0.iter().map(|v| v[k]).sum::<f64>()).max(0.0)
+    }
+
+    /// Pressure relaxation of void-free mixed cells (PHYSICS.md §2.3b), on level `1`:
+    /// materials exchange volume δ_m = f_m (P_m − P*)/K_m, K_m = ρ_m c_m², with
+    /// P* = Σ(f_m P_m/K_m)/Σ(f_m/K_m), so Σ δ_m = 0, and each does the work −P* δ_m
+    /// (total energy unchanged). The step is scaled down where it would more than
+    /// halve a material's volume. Linearised, so iterated.
+    pub fn relax_pressures(&mut self, g: &Grid) {
+        let nm = self.count();
+        if self.relax_iterations == 0 || nm < 2 {
+            return;
+        }
+        let mut delta = vec![0.0; nm];
+        for j in 0..g.ny as isize {
+            for i in 0..g.nx as isize {
+                let k = g.c(i, j);
+                let present = (0..nm).filter(|&m| self.vf1[m][k] > F_EPS).count();
+                let fsum: f64 = (0..nm).map(|m| self.vf1[m][k]).sum();
+                if present < 2 || fsum < 1.0 - 1e-9 {
+                    continue;
+                }
+                for _ in 0..self.relax_iterations {
+                    let (mut num, mut den) = (0.0, 0.0);
+                    for m in 0..nm {
+                        let f = self.vf1[m][k];
+                        if f > F_EPS {
+                            let kk = (self.rho1[m][k] * self.c[m][k] * self.c[m][k]).max(1e-30);
+                            num += f * self.p[m][k] / kk;
+                            den += f / kk;
+                        }
+                    }
+                    let pstar = num / den;
+                    let mut scale: f64 = 1.0;
+                    for m in 0..nm {
+                        let f = self.vf1[m][k];
+                        delta[m] = if f > F_EPS { f * (self.p[m][k] - pstar) / (self.rho1[m][k] * self.c[m][k] * self.c[m][k]).max(1e-30) } else { 0.0 };
+                        if delta[m] < -0.5 * f {
+                            scale = scale.min(-0.5 * f / delta[m]);
+                        }
+                    }
+                    for m in 0..nm {
+                        let f = self.vf1[m][k];
+                        if f <= F_EPS {
+                            continue;
+                        }
+                        let d = scale * delta[m];
+                        let fnew = f + d;
+                        self.e1[m][k] -= pstar * d / (self.rho1[m][k] * f);
+                        self.rho1[m][k] *= f / fnew;
+                        self.vf1[m][k] = fnew;
+                        let (p, c) = self.eos[m].pressure_sound(self.rho1[m][k], self.e1[m][k]);
+                        self.p[m][k] = p;
+                        self.c[m][k] = c;
+                    }
+                }
+            }
+        }
     }
 
     /// Swaps levels after the remap.

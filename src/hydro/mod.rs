@@ -424,6 +424,10 @@ impl Solver {
         }
         let work = hourglass.then_some(&ws.hg_work[..]);
         mats.mixed_pdv(&g, &ws.cell_a, &s.viscosity, work, &s.density0);
+        if mats.relax_iterations > 0 {
+            mats.eos_level1(&g);
+            mats.relax_pressures(&g);
+        }
         let _ = vol;
         mats.means_level1(&g, &mut s.density1, &mut s.energy1);
         for a in mats.vf1.iter_mut().chain(mats.rho1.iter_mut()).chain(mats.e1.iter_mut()) {

@@ -145,6 +145,7 @@ pub fn initial_state(scene: &Scene, g: &Grid, eos: &[Eos]) -> (State, Option<Mat
         let pmin = scene.materials.iter().map(|m| m.min_pressure).collect();
         let mut ms = MaterialState::new(g, names, eos.to_vec(), pmin);
         ms.plic = scene.numerics.interface == "plic";
+        ms.relax_iterations = if scene.numerics.mixed_cell_closure == "pressure_relaxation" { 3 } else { 0 };
         ms
     });
     for j in 0..g.ny as isize {
