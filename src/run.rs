@@ -96,33 +96,58 @@ fn node_to_cell(s: &Solver, a: &[f64]) -> Vec<f64> {
     out
 }
 
+/// Per-material fields of a multi-material run: (name, unit, values) for volume
+/// fraction, density, specific energy, pressure and temperature of each material
+/// (zero where the material is absent). A cell-mean temperature of a mixed cell
+/// means nothing, so only per-material temperatures are written then.
+fn material_fields(s: &Solver) -> Vec<(String, &'static str, Vec<f64>)> {
+    use crate::eos::EquationOfState;
+    let Some(m) = &s.materials else { return Vec::new() };
+    let g = &s.state.grid;
+    let mut out = Vec::new();
+    for (n, name) in m.names.iter().enumerate() {
+        let present = |k: usize| m.vf0[n][k] > crate::hydro::materials::F_EPS;
+        let pick = |f: &dyn Fn(usize) -> f64| -> Vec<f64> {
+            let mut v = Vec::with_capacity(g.cells());
+            for j in 0..g.ny as isize {
+                for i in 0..g.nx as isize {
+                    let k = g.c(i, j);
+                    v.push(if present(k) { f(k) } else { 0.0 });
+                }
+            }
+            v
+        };
+        out.push((format!("vfrac_{name}"), "1", g.interior_cells(&m.vf0[n])));
+        out.push((format!("density_{name}"), "kg/m^3", pick(&|k| m.rho0[n][k])));
+        out.push((format!("internal_energy_{name}"), "J/kg", pick(&|k| m.e0[n][k])));
+        out.push((format!("pressure_{name}"), "Pa", pick(&|k| m.eos[n].pressure_sound(m.rho0[n][k], m.e0[n][k]).0)));
+        out.push((format!("temperature_{name}"), "K", pick(&|k| m.eos[n].temperature(m.rho0[n][k], m.e0[n][k]))));
+    }
+    out
+}
+
 fn write_snapshot(w: &mut RunWriter, s: &mut Solver, index: usize, diag: &DiagnosticsSeries) -> Result<(), OutputError> {
     let g = s.state.grid.clone();
     let density = g.interior_cells(&s.state.density0);
     let energy = g.interior_cells(&s.state.energy0);
     let pressure = s.pressure();
-    let temperature = s.temperature();
+    let temperature = if s.materials.is_none() { s.temperature() } else { Vec::new() };
+    let per_material = material_fields(s);
     let vxc = node_to_cell(s, &s.state.xvel0);
     let vyc = node_to_cell(s, &s.state.yvel0);
     let vx = g.interior_nodes(&s.state.xvel0);
     let vy = g.interior_nodes(&s.state.yvel0);
     let cell = |name, unit, data| FieldData { name, unit, centring: Centring::Cell, data };
     let node = |name, unit, data| FieldData { name, unit, centring: Centring::Node, data };
-    let snap = Snapshot {
-        index,
-        time: s.state.time,
-        cycle: s.state.cycle,
-        fields: vec![
-            cell("density", "kg/m^3", &density),
-            cell("pressure", "Pa", &pressure),
-            cell("internal_energy", "J/kg", &energy),
-            cell("temperature", "K", &temperature),
-            cell("vx_cell", "m/s", &vxc),
-            cell("vy_cell", "m/s", &vyc),
-            node("vx", "m/s", &vx),
-            node("vy", "m/s", &vy),
-        ],
-    };
+    let mut fields = vec![cell("density", "kg/m^3", &density), cell("pressure", "Pa", &pressure), cell("internal_energy", "J/kg", &energy)];
+    if s.materials.is_none() {
+        fields.push(cell("temperature", "K", &temperature));
+    }
+    fields.extend([cell("vx_cell", "m/s", &vxc), cell("vy_cell", "m/s", &vyc), node("vx", "m/s", &vx), node("vy", "m/s", &vy)]);
+    for (name, unit, data) in &per_material {
+        fields.push(FieldData { name, unit, centring: Centring::Cell, data });
+    }
+    let snap = Snapshot { index, time: s.state.time, cycle: s.state.cycle, fields };
     w.write_snapshot(&snap, diag)
 }
 

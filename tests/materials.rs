@@ -304,3 +304,51 @@ state = {{ material = "aluminium", density = 2703.0, pressure = 0.0 }}
     eprintln!("free surface: released layer moves at {v:.1} m/s (2 u_p = 500), surface at {:.5} m", g.xn(surface));
     assert!((v - 500.0).abs() < 0.03 * 500.0);
 }
+
+/// A flyer crossing a void gap closes it and drives the same shock as a flyer in
+/// contact: Al onto Al at 500 m/s across 0.2 mm of void, sampled 0.25 µs after the
+/// gap closed: u_p = 250 m/s, P = ρ0 (C0 + s u_p) u_p = 3.8416 GPa.
+#[test]
+fn gap_closes_and_drives_the_impact_shock() {
+    let text = format!(
+        r#"
+[grid]
+cells = [700, 2]
+size = [0.007, 2e-5]
+[time]
+end = 0.65e-6
+[boundary]
+x_low = "outflow"
+x_high = "outflow"
+{AL}
+[initial.background]
+material = "void"
+[[initial.regions]]
+rect = {{ x = [0.0005, 0.0025], y = [-1.0, 1.0] }}
+state = {{ material = "aluminium", density = 2703.0, pressure = 0.0, velocity = [500.0, 0.0] }}
+[[initial.regions]]
+rect = {{ x = [0.0027, 0.0067], y = [-1.0, 1.0] }}
+state = {{ material = "aluminium", density = 2703.0, pressure = 0.0 }}
+"#
+    );
+    let mut s = solver(&text, &[]);
+    s.run_until(0.65e-6).unwrap();
+    let g = s.state.grid.clone();
+    let p = s.pressure();
+    let (mut ps, mut us, mut n) = (0.0, 0.0, 0.0);
+    for i in 0..g.nx as isize {
+        let x = g.xc(i);
+        if x > 0.0016 && x < 0.0039 {
+            ps += p[g.nx + i as usize];
+            us += s.state.xvel0[g.n(i, 0)];
+            n += 1.0;
+        }
+    }
+    let (pm, um) = (ps / n, us / n);
+    let vf = &s.materials.as_ref().unwrap().vf0[0];
+    let void_left: f64 = (0..g.nx as isize).filter(|&i| g.xc(i) > 0.0016 && g.xc(i) < 0.0039).map(|i| 1.0 - vf[g.c(i, 0)]).sum();
+    eprintln!("gap closure: P = {:.4} GPa (3.8416), u_p = {um:.2} m/s (250), void left in the shocked zone {void_left:.2e} cells", pm / 1e9);
+    assert!((pm - 3.8416e9).abs() < 0.02 * 3.8416e9);
+    assert!((um - 250.0).abs() < 0.01 * 250.0);
+    assert!(void_left < 1e-6);
+}

@@ -88,3 +88,61 @@ fn one_and_two_threads_give_identical_bits() {
     let (ta, tb) = (a.totals(), b.totals());
     assert_eq!(ta.total_energy().to_bits(), tb.total_energy().to_bits());
 }
+
+/// Two materials and void in a closed box: a dense disk thrown through a light gas
+/// towards a void pocket. Mass to round-off; identical bits on 1 and 2 threads.
+fn multi_scene() -> String {
+    r#"
+[grid]
+cells = [48, 32]
+size = [1.2, 0.8]
+[time]
+end = 0.3
+[[materials]]
+name = "gas"
+eos = { type = "ideal_gas", gamma = 1.4 }
+[[materials]]
+name = "liquid"
+eos = { type = "stiffened_gas", gamma = 4.4, p_inf = 2.0, rho_ref = 5.0 }
+min_pressure = -0.5
+[initial.background]
+material = "gas"
+density = 1.0
+pressure = 1.0
+[[initial.regions]]
+disk = { centre = [0.4, 0.4], radius = 0.2 }
+state = { material = "liquid", density = 5.0, pressure = 1.0, velocity = [1.0, 0.3] }
+[[initial.regions]]
+rect = { x = [0.9, 1.1], y = [0.2, 0.6] }
+state = { material = "void" }
+"#
+    .to_string()
+}
+
+#[test]
+fn multi_material_box_conserves_mass_and_is_thread_independent() {
+    let text = multi_scene();
+    let scene = parse_scene(&text, "multi.toml", &[]).unwrap();
+    let t0 = setup::solver(&scene).totals();
+    let a = run(&text, 1);
+    let b = run(&text, 2);
+    let t1 = a.totals();
+    let dm = (t1.mass - t0.mass) / t0.mass;
+    let de = (t1.total_energy() - t0.total_energy()) / t0.total_energy();
+    eprintln!("multi-material box: {} cycles, mass drift {dm:.2e}, energy drift {de:.2e}", a.state.cycle);
+    assert!(dm.abs() < 1e-12, "mass drift {dm}");
+    let (ma, mb) = (a.materials.as_ref().unwrap(), b.materials.as_ref().unwrap());
+    for (x, y) in ma.vf0.iter().chain(&ma.rho0).chain(&ma.e0).zip(mb.vf0.iter().chain(&mb.rho0).chain(&mb.e0)) {
+        assert!(x.iter().zip(y.iter()).all(|(p, q)| p.to_bits() == q.to_bits()));
+    }
+    assert!(a.state.xvel0.iter().zip(&b.state.xvel0).all(|(p, q)| p.to_bits() == q.to_bits()));
+    // Volume fractions stay in [0, 1] and sum to at most 1.
+    let g = &a.state.grid;
+    for j in 0..g.ny as isize {
+        for i in 0..g.nx as isize {
+            let k = g.c(i, j);
+            let sum: f64 = ma.vf0.iter().map(|v| v[k]).sum();
+            assert!(ma.vf0.iter().all(|v| v[k] >= 0.0 && v[k] <= 1.0 + 1e-12) && sum <= 1.0 + 1e-9, "cell {i},{j}: sum {sum}");
+        }
+    }
+}

@@ -91,6 +91,9 @@ pub fn validate(s: &Scene) -> Check {
     if s.materials.is_empty() {
         return fail("materials", "at least one [[materials]] entry is needed");
     }
+    if s.materials.len() > 7 {
+        return fail("materials", format!("{} materials given; at most 7 are supported (plus void)", s.materials.len()));
+    }
     for (i, m) in s.materials.iter().enumerate() {
         let key = format!("materials.{i}");
         if m.name.trim().is_empty() {

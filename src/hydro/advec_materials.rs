@@ -68,34 +68,69 @@ fn reconstruct(g: &Grid, mats: &mut MaterialState) {
     }
 }
 
-/// Share of phase `m` in the donor strip of width `w` (fraction of the cell) at the
-/// high (`high = true`) or low side of the donor along `dir`.
+/// Most phases (materials plus void) a scene may have.
+pub const MAX_PHASES: usize = 8;
+
+/// Shares of every phase (materials, then void) in a face flux out of donor `k`
+/// through a strip of width `w` (fraction of the cell) at its high (`high`) or low
+/// side. Shares come from the PLIC half-planes (or the donor fractions), and are
+/// then capped by what each phase has in the donor, the excess going to phases with
+/// room left ("water filling"), so that Σ shares = 1 and no phase gives more than it
+/// has: the donor's material volumes then always sum to its volume.
 #[inline]
-fn strip_share(mats: &MaterialState, dir: Direction, m: usize, k: usize, w: f64, high: bool) -> f64 {
-    if !mats.plic {
-        return phase_fraction(&mats.vf1, m, k);
-    }
-    let (lo, hi) = if high { (1.0 - w, 1.0) } else { (0.0, w) };
-    let area = |n: usize| {
-        let p = &mats.planes[n][k];
-        match dir {
-            Direction::X => p.area_in(lo, hi, 0.0, 1.0),
-            Direction::Y => p.area_in(0.0, 1.0, lo, hi),
-        }
-    };
+fn face_shares(mats: &MaterialState, dir: Direction, k: usize, w: f64, high: bool) -> [f64; MAX_PHASES] {
     let phases = mats.vf1.len() + 1;
+    let mut share = [0.0; MAX_PHASES];
+    let mut cap = [0.0; MAX_PHASES];
     let mut total = 0.0;
-    let mut mine = 0.0;
+    let (lo, hi) = if high { (1.0 - w, 1.0) } else { (0.0, w) };
     for n in 0..phases {
-        if phase_fraction(&mats.vf1, n, k) > F_EPS {
-            let a = area(n);
-            total += a;
-            if n == m {
-                mine = a;
+        let f = phase_fraction(&mats.vf1, n, k);
+        if f <= F_EPS {
+            continue;
+        }
+        cap[n] = f / w;
+        share[n] = if !mats.plic {
+            f
+        } else if f >= PURE {
+            1.0
+        } else {
+            let p = &mats.planes[n][k];
+            match dir {
+                Direction::X => p.area_in(lo, hi, 0.0, 1.0),
+                Direction::Y => p.area_in(0.0, 1.0, lo, hi),
+            }
+        };
+        total += share[n];
+    }
+    if total <= 0.0 {
+        return share;
+    }
+    for n in 0..phases {
+        share[n] /= total;
+    }
+    // Cap and redistribute (at most `phases` rounds).
+    for _ in 0..phases {
+        let mut excess = 0.0;
+        let mut room = 0.0;
+        for n in 0..phases {
+            if share[n] > cap[n] {
+                excess += share[n] - cap[n];
+                share[n] = cap[n];
+            } else {
+                room += cap[n] - share[n];
+            }
+        }
+        if excess <= 0.0 || room <= 0.0 {
+            break;
+        }
+        for n in 0..phases {
+            if share[n] < cap[n] {
+                share[n] += excess * (cap[n] - share[n]) / room;
             }
         }
     }
-    if total > 0.0 { mine / total } else { phase_fraction(&mats.vf1, m, k) }
+    share
 }
 
 /// One sweep of all materials; leaves the total mass flux in `ws.mass_flux` and the
@@ -114,8 +149,9 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
     let pre = &ws.pre_vol;
     let (fr, jr) = spans(dir, (-1, na + 1), (-1, nc));
 
+    let di = dir as usize;
     for m in 0..mats.count() {
-        let mut vflux = std::mem::take(&mut mats.vflux[m]);
+        let mut vflux = std::mem::take(&mut mats.vflux[di][m]);
         let mut mflux = std::mem::take(&mut mats.mflux[m]);
         let mut eflux = std::mem::take(&mut mats.eflux[m]);
         {
@@ -129,8 +165,8 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
                     return [0.0, 0.0, 0.0];
                 }
                 let w = (flux.abs() / pre[dn]).min(1.0);
-                let share = if fd >= PURE { 1.0 } else { strip_share(mats_ref, dir, m, dn, w, flux > 0.0) };
-                let vm = (flux * share).clamp(-fd * pre[dn], fd * pre[dn]);
+                let share = if fd >= PURE { 1.0 } else { face_shares(mats_ref, dir, dn, w, flux > 0.0)[m] };
+                let vm = flux * share;
                 let smooth = fd >= PURE && vf[up] >= PURE && vf[dw] >= PURE;
                 let rho_f = if smooth { rho[dn] + 0.5 * (1.0 - w) * superbee_slope(rho[up], rho[dn], rho[dw]) } else { rho[dn] };
                 let mass = vm * rho_f;
@@ -140,7 +176,7 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
                 [vm, mass, mass * e_f]
             });
         }
-        mats.vflux[m] = vflux;
+        mats.vflux[di][m] = vflux;
         mats.mflux[m] = mflux;
         mats.eflux[m] = eflux;
     }
@@ -157,7 +193,7 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
         let [t0, t1, t2] = &mut mats.tmp;
         {
             let (vf, rho, e) = (&mats.vf1[m], &mats.rho1[m], &mats.e1[m]);
-            let (fv, fm, fe) = (&mats.vflux[m], &mats.mflux[m], &mats.eflux[m]);
+            let (fv, fm, fe) = (&mats.vflux[di][m], &mats.mflux[m], &mats.eflux[m]);
             par_fill_n(g, [&mut *t0, &mut *t1, &mut *t2], ir, jr2, |k, _, _| {
                 let v_pre = vf[k] * pre[k];
                 let m_pre = rho[k] * v_pre;

@@ -48,9 +48,11 @@ pub struct MaterialState {
     pub planes: Vec<Vec<super::interface::HalfPlane>>,
     /// Mixed-cell flags of the current sweep (1 = more than one phase present).
     pub mixed: Vec<u8>,
-    /// Per-material face fluxes of the current sweep: volume (m²), mass (kg/m),
-    /// energy (J/m), positive along +x / +y. Kept for the material-flux tracers.
-    pub vflux: Vec<Vec<f64>>,
+    /// Per-material face volume fluxes (m² per unit depth) of the last x sweep
+    /// (`[0]`) and y sweep (`[1]`), positive along +x / +y: what the
+    /// material-flux tracers move with.
+    pub vflux: [Vec<Vec<f64>>; 2],
+    /// Per-material mass (kg/m) and energy (J/m) face fluxes of the current sweep.
     pub mflux: Vec<Vec<f64>>,
     pub eflux: Vec<Vec<f64>>,
     /// Youngs PLIC (true) or donor-cell fractions (false) for mixed donors.
@@ -80,7 +82,7 @@ impl MaterialState {
             void_insertions: 0,
             planes: (0..=m).map(|_| vec![super::interface::HalfPlane { nx: 0.0, ny: 0.0, d: 0.0 }; g.len()]).collect(),
             mixed: vec![0; g.len()],
-            vflux: z(),
+            vflux: [z(), z()],
             mflux: z(),
             eflux: z(),
             plic: true,
