@@ -76,26 +76,25 @@ pub fn advec_mom(g: &Grid, dir: Direction, ke_fix: bool, rho1: &[f64], e1: &mut 
         }
     }
     if ke_fix {
-        heat_cells(g, rho1, post, &ws.ke_loss, e1, &mut ws.heat);
+        heat_cells(g, &ws.node_mass_post, &ws.ke_loss, e1, &mut ws.heat);
     }
 }
 
-/// Shares each node's KE loss (J/m) equally among its four cells as internal energy.
-/// Where the discrete KE balance comes out as a gain (an O(Δx²) mismatch in smooth
-/// flow), the heat is negative; it may take at most half of a cell's internal
-/// energy, so cold gas (e = 0, as in Noh's problem) never goes negative. Energy left
-/// unbalanced by that limit shows in the run's reported energy drift.
-fn heat_cells(g: &Grid, rho1: &[f64], post: &[f64], loss: &[f64], e1: &mut [f64], heat: &mut [f64]) {
+/// Shares each node's KE loss (J/m) among its four cells in proportion to their
+/// mass, i.e. as the same specific heat L_n / (4 M_n) for each, so a nearly empty
+/// cell next to a heavy node is not overheated. Where the discrete KE balance comes
+/// out as a gain (an O(Δx²) mismatch in smooth flow), the heat is negative; it may
+/// take at most half of a cell's internal energy, so cold gas (e = 0, as in Noh's
+/// problem) never goes negative. Energy left unbalanced by that limit shows in the
+/// run's reported energy drift.
+fn heat_cells(g: &Grid, node_mass: &[f64], loss: &[f64], e1: &mut [f64], heat: &mut [f64]) {
     let s = g.stride();
     let (nx, ny) = (g.nx as isize - 1, g.ny as isize - 1);
     let e_before = &*e1;
     crate::hydro::kernel::par_fill(g, heat, (0, nx), (0, ny), |k, _, _| {
         let e = e_before[k];
-        let m = rho1[k] * post[k];
-        if m <= 0.0 {
-            return 0.0;
-        }
-        let de = 0.25 * ((loss[k] + loss[k + 1]) + (loss[k + s] + loss[k + s + 1])) / m;
+        let per_mass = |n: usize| if node_mass[n] > 0.0 { loss[n] / node_mass[n] } else { 0.0 };
+        let de = 0.25 * ((per_mass(k) + per_mass(k + 1)) + (per_mass(k + s) + per_mass(k + s + 1)));
         if de >= 0.0 || e <= 0.0 { de.max(0.0) } else { de.max(-0.5 * e) }
     });
     let heat = &*heat;
