@@ -108,10 +108,6 @@ fn cmd_run(a: RunArgs) -> i32 {
         command_line: std::env::args().collect::<Vec<_>>().join(" "),
     };
     install_signal_handlers();
-    if !a.quiet {
-        let solver_stages = setup::solver_stage_names(&scene);
-        eprintln!("mesoshock: stages: {}", solver_stages.join(" → "));
-    }
     match run(&scene, &a.scene.scene, &text, &opts) {
         Err(e) => {
             eprintln!("error: {e}");

@@ -167,6 +167,9 @@ pub fn run(scene: &Scene, scene_path: &Path, scene_text: &str, opts: &RunOptions
     };
     let mut writer = RunWriter::create(&opts.output, &prov, &g.x_nodes(), &g.y_nodes(), opts.force)?;
     let stages: Vec<&'static str> = solver.stages().iter().map(|s| s.name()).collect();
+    if opts.progress {
+        eprintln!("mesoshock: stages: {}", stages.join(" → "));
+    }
 
     let pool = {
         let mut b = rayon::ThreadPoolBuilder::new();

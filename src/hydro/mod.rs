@@ -233,6 +233,10 @@ pub struct Solver {
     pub bc: Boundaries,
     pub params: Params,
     stages: Vec<Stage>,
+    /// Wall time spent in equation-of-state evaluations and in whole cycles (s),
+    /// for the profile of where a cycle's time goes.
+    pub eos_seconds: f64,
+    pub cycle_seconds: f64,
 }
 
 impl Solver {
@@ -251,7 +255,7 @@ impl Solver {
         bc.enforce_walls(&g, &mut state.xvel0, &mut state.yvel0);
         bc.fill_nodes(&g, &mut state.xvel0, Component::X);
         bc.fill_nodes(&g, &mut state.yvel0, Component::Y);
-        Self { state, ws, eos, materials, bc, params, stages }
+        Self { state, ws, eos, materials, bc, params, stages, eos_seconds: 0.0, cycle_seconds: 0.0 }
     }
 
     /// The stages of a cycle, in order.
@@ -283,6 +287,7 @@ impl Solver {
     }
 
     fn stage_eos(&mut self) {
+        let t0 = std::time::Instant::now();
         let s = &mut self.state;
         match self.materials.as_mut() {
             None => eos_update::eos_update(&s.grid, &self.eos, &s.density0, &s.energy0, &mut s.pressure, &mut s.soundspeed),
@@ -298,6 +303,7 @@ impl Solver {
         }
         self.bc.fill_cells(&s.grid, &mut s.pressure);
         self.bc.fill_cells(&s.grid, &mut s.soundspeed);
+        self.eos_seconds += t0.elapsed().as_secs_f64();
     }
 
     /// Chooses Δt: CFL limit, growth cap, dt_max, and the clip to `t_stop`.
@@ -320,6 +326,13 @@ impl Solver {
     /// Advances one cycle, not past `t_stop`. `diagnose` asks for the remap's
     /// kinetic-energy loss this cycle.
     pub fn cycle(&mut self, t_stop: f64, diagnose: bool) -> Result<CycleInfo, SolverError> {
+        let t0 = std::time::Instant::now();
+        let result = self.cycle_inner(t_stop, diagnose);
+        self.cycle_seconds += t0.elapsed().as_secs_f64();
+        result
+    }
+
+    fn cycle_inner(&mut self, t_stop: f64, diagnose: bool) -> Result<CycleInfo, SolverError> {
         let (limit, cell) = self.stable_dt();
         if !limit.is_finite() && limit != f64::INFINITY || limit.is_nan() {
             return Err(SolverError::NonFinite { cell, time: self.state.time, cycle: self.state.cycle });
@@ -355,7 +368,9 @@ impl Solver {
         let ws = &mut self.ws;
 
         pdv::pdv_predict(&g, dt, &s.density0, &s.energy0, &s.pressure, &s.viscosity, &s.xvel0, &s.yvel0, &mut s.density1, &mut s.energy1);
+        let t_eos = std::time::Instant::now();
         eos_update::eos_update(&g, &self.eos, &s.density1, &s.energy1, &mut s.pressure, &mut s.soundspeed);
+        self.eos_seconds += t_eos.elapsed().as_secs_f64();
         bc.fill_cells(&g, &mut s.pressure);
         bc.fill_cells(&g, &mut s.viscosity);
         if hourglass {
@@ -401,7 +416,9 @@ impl Solver {
             });
         }
         mats.mixed_pdv(&g, &ws.cell_a, &s.viscosity, None, &s.density0);
+        let t_eos = std::time::Instant::now();
         mats.eos_level1(&g);
+        self.eos_seconds += t_eos.elapsed().as_secs_f64();
         mats.cell_pressure(&g, true, &mut s.pressure, &mut s.soundspeed);
         bc.fill_cells(&g, &mut s.pressure);
         bc.fill_cells(&g, &mut s.viscosity);

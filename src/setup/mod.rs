@@ -224,11 +224,6 @@ pub fn solver(scene: &Scene) -> Solver {
     Solver::new(state, eos[0].clone(), mats, Boundaries::from_scene(&scene.boundary), params(scene))
 }
 
-/// Names of the stages a scene's cycle runs.
-pub fn solver_stage_names(scene: &Scene) -> Vec<&'static str> {
-    solver(scene).stages().iter().map(|s| s.name()).collect()
-}
-
 /// The derived set-up of a scene, as `mesoshock check` prints it.
 pub fn describe(scene: &Scene, file: &str) -> String {
     use std::fmt::Write;
