@@ -37,6 +37,47 @@ pub enum Command {
     Run(RunArgs),
     /// Validate a scene and print the derived set-up without running it.
     Check(SceneArgs),
+    /// Equation-of-state tables: build our own, inspect, convert between formats.
+    #[command(subcommand)]
+    Eos(EosCommand),
+}
+
+/// `mesoshock eos …`
+#[derive(Subcommand, Debug)]
+pub enum EosCommand {
+    /// Generate a (ρ, T) table from the analytic solid model (cold curve + Debye
+    /// thermal model) for a named parameter set; the command goes into its header.
+    Build {
+        /// Parameter set: dunite or serpentine.
+        material: String,
+        /// Output file.
+        #[arg(short, long, value_name = "FILE")]
+        output: PathBuf,
+        /// Table layout: mstab (ours), antab (iSALE .aneos) or sesame (SESAME 301 text).
+        #[arg(long, default_value = "mstab")]
+        format: String,
+        /// Overwrite an existing file.
+        #[arg(long)]
+        force: bool,
+    },
+    /// Print a table's reference state, ranges and principal Hugoniot.
+    Info {
+        /// A shipped table's name (dunite, serpentine) or a table file.
+        table: String,
+    },
+    /// Write a table in another layout, so our tables work in iSALE and theirs here.
+    Convert {
+        /// A shipped table's name or a table file (.aneos, SESAME text, .mstab).
+        input: String,
+        /// Output file.
+        output: PathBuf,
+        /// antab (iSALE .aneos), sesame (SESAME 301 text) or mstab (ours).
+        #[arg(long)]
+        format: String,
+        /// Overwrite an existing file.
+        #[arg(long)]
+        force: bool,
+    },
 }
 
 /// A scene and its overrides.
@@ -84,6 +125,7 @@ pub fn main() -> i32 {
     match cli.command {
         Command::Run(a) => cmd_run(a),
         Command::Check(a) => cmd_check(a),
+        Command::Eos(c) => cmd_eos(c),
     }
 }
 
@@ -153,3 +195,69 @@ fn cmd_check(a: SceneArgs) -> i32 {
     EXIT_OK
 }
 
+
+fn table_format(name: &str) -> Result<crate::eos::formats::TableFormat, String> {
+    use crate::eos::formats::TableFormat;
+    match name {
+        "mstab" => Ok(TableFormat::Ours),
+        "antab" => Ok(TableFormat::Antab),
+        "sesame" => Ok(TableFormat::Sesame),
+        other => Err(format!("--format {other}: allowed are mstab, antab, sesame")),
+    }
+}
+
+fn refuse_existing(path: &Path, force: bool) -> Result<(), String> {
+    if path.exists() && !force {
+        return Err(format!("{} exists (use --force to overwrite)", path.display()));
+    }
+    Ok(())
+}
+
+fn cmd_eos(c: EosCommand) -> i32 {
+    let result: Result<(), String> = match c {
+        EosCommand::Build { material, output, format, force } => (|| {
+            let fmt = table_format(&format)?;
+            refuse_existing(&output, force)?;
+            let params = crate::eos::build::material(&material)
+                .ok_or_else(|| format!("unknown parameter set `{material}`; known: {}", crate::eos::build::MATERIALS.join(", ")))?;
+            let grid = crate::eos::build::default_grid(&params);
+            let mut data = crate::eos::build::build_table(&params, &grid);
+            // Round to 12 significant digits, the precision of the iSALE #ANTAB
+            // layout, so the table converts between all our layouts without change.
+            let round = |v: &mut Vec<f64>| v.iter_mut().for_each(|x| *x = format!("{:.11e}", *x).parse().unwrap_or(*x));
+            for v in [&mut data.rho, &mut data.temp, &mut data.p, &mut data.e, &mut data.cs] {
+                round(v);
+            }
+            if let Some(s) = data.s.as_mut() {
+                round(s);
+            }
+            data.description.push("values rounded to 12 significant digits (the #ANTAB precision)".into());
+            let args: Vec<String> = std::env::args().skip(1).collect();
+            data.description.insert(0, format!("made by: mesoshock {} (mesoshock {})", args.join(" "), env!("CARGO_PKG_VERSION")));
+            crate::eos::formats::write_table(&data, &output, fmt).map_err(|e| e.to_string())?;
+            eprintln!("mesoshock: wrote {} ({} ρ × {} T nodes)", output.display(), data.rho.len(), data.temp.len());
+            Ok(())
+        })(),
+        EosCommand::Info { table } => (|| {
+            let data = crate::eos::library::load_data(&table).map_err(|e| e.to_string())?;
+            let eos = crate::eos::table::TableEos::new(data, &table).map_err(|e| e.to_string())?;
+            print!("{}", eos.info());
+            Ok(())
+        })(),
+        EosCommand::Convert { input, output, format, force } => (|| {
+            let fmt = table_format(&format)?;
+            refuse_existing(&output, force)?;
+            let data = crate::eos::library::load_data(&input).map_err(|e| e.to_string())?;
+            crate::eos::formats::write_table(&data, &output, fmt).map_err(|e| e.to_string())?;
+            eprintln!("mesoshock: wrote {} as {format}", output.display());
+            Ok(())
+        })(),
+    };
+    match result {
+        Ok(()) => EXIT_OK,
+        Err(e) => {
+            eprintln!("error: {e}");
+            EXIT_INPUT
+        }
+    }
+}

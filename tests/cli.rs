@@ -137,3 +137,35 @@ fn terminated_run_keeps_a_readable_incomplete_file() {
     assert_eq!(root.attribute("complete").unwrap().read_scalar::<i64>().unwrap(), 0);
     assert!(f.dataset("/fields/000000/density").is_ok());
 }
+
+/// The shipped tables are what `mesoshock eos build` makes today (all but the
+/// "made by" header line), so the command in their header reproduces them.
+#[test]
+fn shipped_tables_are_reproducible() {
+    let dir = tempfile::tempdir().unwrap();
+    for name in ["dunite", "serpentine"] {
+        let out = dir.path().join(format!("{name}.mstab"));
+        let o = bin().args(["eos", "build", name, "-o"]).arg(&out).output().unwrap();
+        assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+        let shipped = std::fs::read_to_string(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tables").join(format!("{name}.mstab"))).unwrap();
+        let fresh = std::fs::read_to_string(&out).unwrap();
+        let body = |t: &str| t.lines().filter(|l| !l.starts_with("# made by:")).map(String::from).collect::<Vec<_>>();
+        assert!(body(&shipped) == body(&fresh), "tables/{name}.mstab differs from a fresh `mesoshock eos build {name}`");
+        assert!(shipped.lines().nth(1).unwrap().starts_with(&format!("# made by: mesoshock eos build {name} -o tables/{name}.mstab")));
+    }
+}
+
+#[test]
+fn eos_info_and_convert_work_by_name() {
+    let o = bin().args(["eos", "info", "serpentine"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(0));
+    let s = String::from_utf8_lossy(&o.stdout);
+    assert!(s.contains("principal Hugoniot") && s.contains("reference"), "{s}");
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("d.aneos");
+    let o = bin().args(["eos", "convert", "dunite"]).arg(&out).args(["--format", "antab"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(std::fs::read_to_string(&out).unwrap().starts_with("#ANTAB"));
+    let o = bin().args(["eos", "info", "no-such-table"]).output().unwrap();
+    assert_input_error(&o, &["no-such-table"]);
+}

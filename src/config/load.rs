@@ -49,12 +49,20 @@ pub fn load_scene(path: &Path, overrides: &[String]) -> Result<(Scene, String), 
         position: None,
         message: format!("cannot read the scene file: {e}"),
     })?;
-    let scene = parse_scene(&text, &file, overrides)?;
+    let base = path.parent().map(std::path::Path::to_path_buf).unwrap_or_default();
+    let scene = parse_scene_in(&text, &file, overrides, &base)?;
     Ok((scene, text))
 }
 
-/// Parses scene text (`file` only labels errors).
+/// Parses scene text (`file` only labels errors); table paths resolve against the
+/// current directory.
 pub fn parse_scene(text: &str, file: &str, overrides: &[String]) -> Result<Scene, SceneError> {
+    parse_scene_in(text, file, overrides, std::path::Path::new("."))
+}
+
+/// Parses scene text with table paths resolved against `base_dir`, and loads (and
+/// so checks) every table the scene names.
+pub fn parse_scene_in(text: &str, file: &str, overrides: &[String], base_dir: &std::path::Path) -> Result<Scene, SceneError> {
     let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
         let position = e.span().map(|s| line_col(text, s.start));
         SceneError { file: file.to_string(), key: None, position, message: format!("TOML syntax: {}", e.message().trim()) }
@@ -78,7 +86,14 @@ pub fn parse_scene(text: &str, file: &str, overrides: &[String]) -> Result<Scene
         let message = with_suggestion(&e.inner().to_string());
         SceneError { file: file.to_string(), key: (key != ".").then_some(key), position: None, message }
     })?;
+    let mut scene = scene;
     validate(&scene).map_err(|(key, message)| SceneError::at(file, key, message))?;
+    scene.base_dir = base_dir.to_path_buf();
+    for (i, m) in scene.materials.iter().enumerate() {
+        if let super::EosSpec::Table { table } = &m.eos {
+            crate::eos::library::load(table, base_dir).map_err(|e| SceneError::at(file, format!("materials.{i}.eos.table"), e.to_string()))?;
+        }
+    }
     Ok(scene)
 }
 

@@ -11,7 +11,7 @@ mod overrides;
 mod validate;
 
 pub use boundary::{BoundaryKind, BoundarySpec};
-pub use load::{SceneError, load_scene, parse_scene};
+pub use load::{SceneError, load_scene, parse_scene, parse_scene_in};
 pub use overrides::apply_override;
 
 use serde::Deserialize;
@@ -20,6 +20,9 @@ use serde::Deserialize;
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct Scene {
+    /// Directory the scene was read from (relative table paths resolve against it).
+    #[serde(skip)]
+    pub base_dir: std::path::PathBuf,
     /// Free-text title, stored in the output.
     #[serde(default)]
     pub title: String,
@@ -204,6 +207,10 @@ pub enum EosSpec {
     },
     /// Mie–Grüneisen with linear Us–up reference: ρ0 (kg/m³), C0 (m/s), s, Γ0, c_v (J/kg/K), T0 (K).
     MieGruneisen { rho0: f64, c0: f64, s: f64, gamma0: f64, cv: f64, #[serde(default = "default_t0")] t0: f64 },
+    /// ANEOS-style table: a shipped table by name (`"dunite"`, `"serpentine"`) or a
+    /// file (iSALE `#ANTAB` `.aneos`, SESAME 301 text, or our `#MSTAB`), relative to
+    /// the scene file.
+    Table { table: String },
 }
 
 fn default_cv_gas() -> f64 {

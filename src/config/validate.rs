@@ -222,6 +222,12 @@ fn validate_eos(key: &str, e: &EosSpec) -> Check {
             }
             Ok(())
         }
+        EosSpec::Table { table } => {
+            if table.trim().is_empty() {
+                return fail(format!("{key}.table"), "give a shipped table name or a table file");
+            }
+            Ok(())
+        }
         EosSpec::MieGruneisen { rho0, c0, s, gamma0, cv, t0 } => {
             for (k, v) in [("rho0", rho0), ("c0", c0), ("cv", cv), ("t0", t0)] {
                 positive(&format!("{key}.{k}"), *v)?;

@@ -11,7 +11,9 @@ mod mie_gruneisen;
 mod stiffened_gas;
 pub mod tillotson;
 pub mod table;
+pub mod library;
 pub mod formats;
+pub mod build;
 
 pub use ideal_gas::IdealGas;
 pub use isentrope::Isentrope;
@@ -40,9 +42,19 @@ pub enum Eos {
     StiffenedGas(StiffenedGas),
     Tillotson(Tillotson),
     MieGruneisen(MieGruneisen),
+    /// ANEOS-style (ρ, T) table; clones share the table and its clamp counters.
+    Table(table::TableEos),
 }
 
 impl Eos {
+    /// Clamps counted by a tabular EOS (None for analytic models).
+    pub fn clamps(&self) -> Option<table::ClampCounts> {
+        match self {
+            Eos::Table(t) => Some(t.clamps()),
+            _ => None,
+        }
+    }
+
     /// Short name for logs and `check`.
     pub fn kind(&self) -> &'static str {
         match self {
@@ -50,6 +62,7 @@ impl Eos {
             Eos::StiffenedGas(_) => "stiffened_gas",
             Eos::Tillotson(_) => "tillotson",
             Eos::MieGruneisen(_) => "mie_gruneisen",
+            Eos::Table(_) => "table",
         }
     }
 }
@@ -64,6 +77,7 @@ macro_rules! with_eos {
             $crate::eos::Eos::StiffenedGas($m) => $body,
             $crate::eos::Eos::Tillotson($m) => $body,
             $crate::eos::Eos::MieGruneisen($m) => $body,
+            $crate::eos::Eos::Table($m) => $body,
         }
     };
 }

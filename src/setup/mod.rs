@@ -22,9 +22,11 @@ pub fn grid(scene: &Scene) -> Grid {
     }
 }
 
-/// The EOS of a material spec.
-pub fn eos(spec: &EosSpec) -> Eos {
+/// The EOS of a material spec; tables resolve against `base_dir` (they were
+/// loaded and checked when the scene was read).
+pub fn eos(spec: &EosSpec, base_dir: &std::path::Path) -> Eos {
     match *spec {
+        EosSpec::Table { ref table } => Eos::Table(crate::eos::library::load(table, base_dir).expect("table checked when the scene was read")),
         EosSpec::IdealGas { gamma, cv } => Eos::IdealGas(IdealGas::new(gamma, cv)),
         EosSpec::StiffenedGas { gamma, p_inf, rho_ref, cv } => Eos::StiffenedGas(StiffenedGas::new(gamma, p_inf, rho_ref, cv)),
         EosSpec::Tillotson { rho0, a, b, bulk_a, bulk_b, e0, alpha, beta, e_iv, e_cv, cv, t0 } => {
@@ -219,7 +221,7 @@ fn deposit(st: &mut State, mut mats: Option<&mut MaterialState>, g: &Grid, dep: 
 /// The solver for a scene, ready to run.
 pub fn solver(scene: &Scene) -> Solver {
     let g = grid(scene);
-    let eos: Vec<Eos> = scene.materials.iter().map(|m| eos(&m.eos)).collect();
+    let eos: Vec<Eos> = scene.materials.iter().map(|m| eos(&m.eos, &scene.base_dir)).collect();
     let (state, mats) = initial_state(scene, &g, &eos);
     Solver::new(state, eos[0].clone(), mats, Boundaries::from_scene(&scene.boundary), params(scene))
 }
@@ -235,7 +237,12 @@ pub fn describe(scene: &Scene, file: &str) -> String {
     let _ = writeln!(o, "grid       {} × {} = {} cells, Δx = {:.4e} m, Δy = {:.4e} m", g.nx, g.ny, g.cells(), g.dx, g.dy);
     let _ = writeln!(o, "domain     x ∈ [{:.4e}, {:.4e}] m, y ∈ [{:.4e}, {:.4e}] m", g.x0, g.xn(g.nx as isize), g.y0, g.yn(g.ny as isize));
     for m in &scene.materials {
-        let _ = writeln!(o, "material   {} ({})", m.name, eos(&m.eos).kind());
+        let model = eos(&m.eos, &scene.base_dir);
+        let extra = match (&m.eos, &model) {
+            (EosSpec::Table { table }, crate::eos::Eos::Table(t)) => format!(" {table}: {} ρ × {} T nodes", t.data().rho.len(), t.data().temp.len()),
+            _ => String::new(),
+        };
+        let _ = writeln!(o, "material   {} ({}{extra}){}", m.name, model.kind(), m.min_pressure.map_or(String::new(), |p| format!(", fails below {p:.3e} Pa")));
     }
     let b = &scene.boundary;
     let _ = writeln!(o, "boundaries x_low {:?}, x_high {:?}, y_low {:?}, y_high {:?}", b.x_low.0, b.x_high.0, b.y_low.0, b.y_high.0);

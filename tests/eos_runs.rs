@@ -1,0 +1,99 @@
+//! Runs with tabular equations of state: a scene can point at a shipped table or at a
+//! real ANEOS table (in any layout we read) and gets the same answers for the same
+//! table; a planar impact on the table reproduces the table's own Hugoniot.
+//! Needs `../shared/data` (the real ANEOS tables): fails, not skips, without it.
+
+use mesoshock::config::parse_scene_in;
+use mesoshock::eos::formats::{TableFormat, write_table};
+use mesoshock::eos::library::load_data;
+use mesoshock::hydro::Solver;
+use mesoshock::setup;
+use std::path::{Path, PathBuf};
+
+fn shared_data() -> PathBuf {
+    let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../shared/data");
+    assert!(p.is_dir(), "these tests need the reference data at {} (shared/data beside the checkout)", p.display());
+    p
+}
+
+/// Dunite flyer at 1 km/s onto dunite at rest, both on `table`.
+fn impact(table: &str, base: &Path) -> Solver {
+    let text = format!(
+        r#"
+[grid]
+cells = [300, 2]
+size = [0.003, 2e-5]
+[time]
+end = 1.5e-7
+[boundary]
+x_low = "outflow"
+x_high = "outflow"
+[[materials]]
+name = "flyer"
+eos = {{ type = "table", table = "{table}" }}
+[[materials]]
+name = "target"
+eos = {{ type = "table", table = "{table}" }}
+[initial.background]
+material = "target"
+density = 3320.0
+pressure = 1.0e5
+[[initial.regions]]
+half_plane = {{ normal = [1.0, 0.0], offset = 0.0012 }}
+state = {{ material = "flyer", density = 3320.0, pressure = 1.0e5, velocity = [1000.0, 0.0] }}
+"#
+    );
+    let scene = parse_scene_in(&text, "impact.toml", &[], base).unwrap();
+    let mut s = setup::solver(&scene);
+    s.run_until(1.5e-7).unwrap();
+    s
+}
+
+fn same_bits(a: &Solver, b: &Solver) -> bool {
+    let (ma, mb) = (a.materials.as_ref().unwrap(), b.materials.as_ref().unwrap());
+    a.state.cycle == b.state.cycle
+        && ma.rho0.iter().chain(&ma.e0).zip(mb.rho0.iter().chain(&mb.e0)).all(|(x, y)| x.iter().zip(y.iter()).all(|(p, q)| p.to_bits() == q.to_bits()))
+        && a.state.xvel0.iter().zip(&b.state.xvel0).all(|(p, q)| p.to_bits() == q.to_bits())
+}
+
+#[test]
+fn shipped_table_and_its_antab_copy_give_identical_runs() {
+    let dir = tempfile::tempdir().unwrap();
+    write_table(&load_data("dunite").unwrap(), &dir.path().join("ours.aneos"), TableFormat::Antab).unwrap();
+    let a = impact("dunite", dir.path());
+    let b = impact("ours.aneos", dir.path());
+    assert!(same_bits(&a, &b), "shipped table and its #ANTAB copy differ");
+}
+
+#[test]
+fn real_aneos_table_in_two_layouts_gives_identical_runs() {
+    let data = shared_data();
+    let dir = tempfile::tempdir().unwrap();
+    let real = data.join("maneos-generated/dunite_.aneos");
+    write_table(&load_data(real.to_str().unwrap()).unwrap(), &dir.path().join("real.mstab"), TableFormat::Ours).unwrap();
+    let a = impact(real.to_str().unwrap(), dir.path());
+    let b = impact("real.mstab", dir.path());
+    assert!(same_bits(&a, &b), "the ANEOS table and its .mstab copy differ");
+    // The impact on the real table: symmetric, u_p = v/2; P against the table's own
+    // Hugoniot at that particle velocity.
+    let g = a.state.grid.clone();
+    let p = {
+        let mut s = a;
+        s.pressure()
+    };
+    let (mut ps, mut n) = (0.0, 0.0);
+    for i in 0..g.nx as isize {
+        if (g.xc(i) - 0.00125).abs() < 0.0003 {
+            ps += p[g.nx + i as usize];
+            n += 1.0;
+        }
+    }
+    let pm = ps / n;
+    let t = mesoshock::eos::library::load(real.to_str().unwrap(), Path::new(".")).unwrap();
+    let hug = t.principal_hugoniot(3320.0, 270.0, 3e10, 200);
+    let h = hug.windows(2).find(|w| w[0].up <= 500.0 && w[1].up > 500.0).expect("Hugoniot brackets 500 m/s");
+    let w = (500.0 - h[0].up) / (h[1].up - h[0].up);
+    let p_h = h[0].p + w * (h[1].p - h[0].p);
+    eprintln!("dunite (ANEOS table) 1 km/s symmetric impact: P = {:.3} GPa, table Hugoniot at u_p = 500 m/s: {:.3} GPa", pm / 1e9, p_h / 1e9);
+    assert!((pm - p_h).abs() < 0.03 * p_h);
+}
