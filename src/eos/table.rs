@@ -67,6 +67,9 @@
 //! tables) are accepted, listed by [`TableEos::energy_defects`] and reported by
 //! [`TableEos::info`].
 
+// NaN-rejecting comparisons (`!(x > 0.0)`) are intended throughout.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use std::fmt;
 use std::path::Path;
 use std::sync::Arc;
@@ -479,6 +482,10 @@ enum Clamp {
 // The table EOS
 // ---------------------------------------------------------------------------------
 
+/// Relative distance below (above) the lowest (highest) energy of an isochore that is
+/// taken as rounding of the interpolation, not counted as a clamp.
+const ROUNDING: f64 = 8.0 * f64::EPSILON;
+
 /// Default floor of the sound speed returned by [`TableEos::state`] (m/s).
 pub const DEFAULT_SOUND_FLOOR: f64 = 1.0;
 
@@ -488,6 +495,14 @@ pub struct TableState {
     pub p: f64,
     pub c: f64,
     pub t: f64,
+}
+
+/// The (ρ, T) cell of a previous lookup, for [`TableEos::state_with_hint`]. Any value is
+/// safe (a wrong or stale hint only costs the full search).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct TableHint {
+    pub k: u32,
+    pub j: u32,
 }
 
 /// One point of a principal Hugoniot (SI: kg/m³, K, Pa, J/kg, m/s).
@@ -542,8 +557,7 @@ impl TableEos {
         validate_structure(&data, source, locate)?;
         let defects = validate_physics(&data, source, locate)?;
         let (nr, nt) = (data.rho.len(), data.temp.len());
-        let nodes: Vec<Node> =
-            (0..nr * nt).map(|i| Node { e: data.e[i], p: data.p[i], c: data.cs[i] }).collect();
+        let nodes: Vec<Node> = (0..nr * nt).map(|i| Node { e: data.e[i], p: data.p[i], c: data.cs[i] }).collect();
         let col_mono: Vec<usize> = (0..nr)
             .map(|k| {
                 let mut j0 = nt - 1;
@@ -672,20 +686,28 @@ impl TableEos {
         let nt = self.inner.data.temp.len();
         let e_top = self.row_e(k, w, nt - 1);
         if e > e_top {
-            return (nt - 2, 1.0, Clamp::High);
+            // within rounding of the top energy: the top node, not a clamp
+            let c = if e - e_top > ROUNDING * e_top.abs() { Clamp::High } else { Clamp::None };
+            return (nt - 2, 1.0, c);
         }
         let jm = self.inner.mono_from[k] as usize;
         let e_m = self.row_e(k, w, jm);
         if e >= e_m {
-            let (mut lo, mut hi) = (jm, nt - 1);
-            if lo == hi {
+            if jm >= nt - 1 {
                 // e == e_top with jm = nt - 1
                 return (nt - 2, 1.0, Clamp::None);
             }
-            while hi - lo > 1 {
-                let mid = (lo + hi) / 2;
-                if self.row_e(k, w, mid) <= e { lo = mid } else { hi = mid }
+            // Branch-free bisection (fixed trip count for a given jm): the last j in
+            // [jm, nt - 2] with E(j) <= e; E(jm) <= e <= E(nt - 1) holds.
+            let mut lo = jm;
+            let mut size = nt - 1 - jm;
+            while size > 1 {
+                let half = size / 2;
+                let mid = lo + half;
+                lo = if self.row_e(k, w, mid) <= e { mid } else { lo };
+                size -= half;
             }
+            let hi = lo + 1;
             let a = self.row_e(k, w, lo);
             let b = self.row_e(k, w, hi);
             let wt = if b > a { ((e - a) / (b - a)).clamp(0.0, 1.0) } else { 1.0 };
@@ -707,7 +729,9 @@ impl TableEos {
             }
             b = a;
         }
-        if best_j >= nt - 1 { (nt - 2, 1.0, Clamp::Low) } else { (best_j, 0.0, Clamp::Low) }
+        // within rounding of the lowest energy (e.g. on a flat segment): not a clamp
+        let c = if best_e - e > ROUNDING * best_e.abs().max(e_m.abs()) { Clamp::Low } else { Clamp::None };
+        if best_j >= nt - 1 { (nt - 2, 1.0, c) } else { (best_j, 0.0, c) }
     }
 
     #[inline(always)]
@@ -752,6 +776,42 @@ impl TableEos {
         let (j, wt, ce) = self.find_t(k, w, e);
         self.count_rho(cr);
         self.count_e(ce);
+        let (p, _, c) = self.bilinear(k, w, j, wt);
+        TableState { p, c: if c > self.c_min { c } else { self.c_min }, t: self.temp_at(j, wt) }
+    }
+
+    /// As [`TableEos::state`], starting from the cell of the previous lookup kept in
+    /// `hint` (e.g. one hint per grid row in a kernel). The hint is only used when it
+    /// provably is the cell the searches would find (ρ_k ≤ ρ < ρ_{k+1}, and e in
+    /// [E_j, E_{j+1}) on the monotone part of the isochore), so the result is bit for bit
+    /// that of `state`; otherwise the full search runs and the hint is updated.
+    #[inline]
+    pub fn state_with_hint(&self, rho: f64, e: f64, hint: &mut TableHint) -> TableState {
+        let d = &self.inner.data;
+        let (k, j) = (hint.k as usize, hint.j as usize);
+        let (nr, nt) = (d.rho.len(), d.temp.len());
+        if k + 1 < nr && j + 1 < nt {
+            let (r0, r1) = (d.rho[k], d.rho[k + 1]);
+            let inside_rho = r0 <= rho && (rho < r1 || (k + 2 == nr && rho == r1));
+            if inside_rho && j >= self.inner.mono_from[k] as usize {
+                let w = if rho == r1 { 1.0 } else { (rho - r0) / (r1 - r0) };
+                let a = self.row_e(k, w, j);
+                let b = self.row_e(k, w, j + 1);
+                if a <= e && (e < b || (j + 2 == nt && e == b)) && b > a {
+                    let wt = ((e - a) / (b - a)).clamp(0.0, 1.0);
+                    let (p, _, c) = self.bilinear(k, w, j, wt);
+                    return TableState { p, c: if c > self.c_min { c } else { self.c_min }, t: self.temp_at(j, wt) };
+                }
+            }
+        }
+        if rho.is_nan() || e.is_nan() {
+            return TableState { p: f64::NAN, c: f64::NAN, t: f64::NAN };
+        }
+        let (k, w, cr) = Self::locate(&d.rho, rho);
+        let (j, wt, ce) = self.find_t(k, w, e);
+        self.count_rho(cr);
+        self.count_e(ce);
+        *hint = TableHint { k: k as u32, j: j as u32 };
         let (p, _, c) = self.bilinear(k, w, j, wt);
         TableState { p, c: if c > self.c_min { c } else { self.c_min }, t: self.temp_at(j, wt) }
     }
@@ -964,20 +1024,30 @@ impl TableEos {
             }
         }
         let defects = &self.inner.defects;
-        let _ = writeln!(s, "E(T) non-monotone intervals (accepted): {}", defects.len());
-        let mut shown = 0;
-        let mut last_k = usize::MAX;
-        for dft in defects {
-            if dft.i_rho != last_k && shown < 6 {
-                let on_row = defects.iter().filter(|x| x.i_rho == dft.i_rho).count();
-                let _ = writeln!(
-                    s,
-                    "  rho[{}] = {:.6e}: {} interval(s), first T {:.6e} -> {:.6e} K, E {:.6e} -> {:.6e} J/kg",
-                    dft.i_rho, dft.rho, on_row, dft.t_lo, dft.t_hi, dft.e_lo, dft.e_hi
-                );
-                shown += 1;
-            }
-            last_k = dft.i_rho;
+        let _ = writeln!(
+            s,
+            "E(T) non-monotone intervals (accepted; inversion takes the highest-T crossing): {}",
+            defects.len()
+        );
+        // grouped by T interval
+        let mut js: Vec<usize> = defects.iter().map(|x| x.i_temp).collect();
+        js.sort_unstable();
+        js.dedup();
+        for j in js {
+            let on: Vec<&EnergyDefect> = defects.iter().filter(|x| x.i_temp == j).collect();
+            let (rlo, rhi) =
+                (on.iter().map(|x| x.rho).fold(f64::INFINITY, f64::min), on.iter().map(|x| x.rho).fold(0.0, f64::max));
+            let drop = on.iter().map(|x| x.e_lo - x.e_hi).fold(0.0, f64::max);
+            let _ = writeln!(
+                s,
+                "  T {:.6e} -> {:.6e} K: {} isochore(s), rho {:.6e} .. {:.6e} kg/m^3, largest E drop {:.4e} J/kg",
+                d.temp[j],
+                d.temp[j + 1],
+                on.len(),
+                rlo,
+                rhi,
+                drop
+            );
         }
         let hug = self.principal_hugoniot(d.rho_ref, d.t_ref, 100e9, 10);
         let _ = writeln!(s, "principal Hugoniot from (rho_ref, T_ref), P0 = {p0:.4e} Pa, E0 = {e0:.6e} J/kg:");

@@ -25,14 +25,22 @@ use crate::eos::table::{Quantity, TableData, TableError, TableErrorKind};
 pub fn parse(text: &str, source: &str) -> Result<Located, TableError> {
     let lines: Vec<&str> = text.lines().collect();
     if lines.is_empty() || !lines[0].trim_start().starts_with("#ANTAB") {
-        return Err(TableError::new(source, Some("line 1".into()), TableErrorKind::Format, "first line is not `#ANTAB`"));
+        return Err(TableError::new(
+            source,
+            Some("line 1".into()),
+            TableErrorKind::Format,
+            "first line is not `#ANTAB`",
+        ));
     }
     if lines.len() < 4 {
         return Err(TableError::new(
             source,
             Some(format!("line {}", lines.len())),
             TableErrorKind::Truncated,
-            format!("truncated: the file has {} lines, an ANTAB table has 3 header lines and then the data", lines.len()),
+            format!(
+                "truncated: the file has {} lines, an ANTAB table has 3 header lines and then the data",
+                lines.len()
+            ),
         ));
     }
     let description: Vec<String> = lines[1..3]

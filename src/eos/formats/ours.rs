@@ -118,7 +118,12 @@ pub fn parse(text: &str, source: &str) -> Result<Located, TableError> {
     match version {
         Some(v) if v == VERSION.to_string() => {}
         Some(v) => {
-            return Err(err(source, 1, TableErrorKind::Format, format!("unsupported {MAGIC} version {v:?} (this code reads {VERSION})")));
+            return Err(err(
+                source,
+                1,
+                TableErrorKind::Format,
+                format!("unsupported {MAGIC} version {v:?} (this code reads {VERSION})"),
+            ));
         }
         None => return Err(err(source, 1, TableErrorKind::Format, format!("first line is not `{MAGIC} {VERSION}`"))),
     }
@@ -147,7 +152,12 @@ pub fn parse(text: &str, source: &str) -> Result<Located, TableError> {
         };
         let (k, v) = (k.trim(), v.trim());
         let Some(slot) = KEYS.iter().position(|&x| x == k) else {
-            return Err(err(source, ln, TableErrorKind::Format, format!("unknown key `{k}`, expected one of {}", KEYS.join(", "))));
+            return Err(err(
+                source,
+                ln,
+                TableErrorKind::Format,
+                format!("unknown key `{k}`, expected one of {}", KEYS.join(", ")),
+            ));
         };
         if vals[slot].is_some() {
             return Err(err(source, ln, TableErrorKind::Format, format!("key `{k}` given twice")));
@@ -167,7 +177,7 @@ pub fn parse(text: &str, source: &str) -> Result<Located, TableError> {
         let (v, ln) = get(slot)?;
         let tok = Token { text: &v, line: ln as u32, col: 1 };
         let n = count(&tok, source, KEYS[slot])?;
-        if n < 2 || n > 100_000_000 {
+        if !(2..=100_000_000).contains(&n) {
             return Err(err(source, ln, TableErrorKind::Count, format!("{} = {n} must be at least 2", KEYS[slot])));
         }
         Ok(n)
@@ -210,7 +220,12 @@ pub fn parse(text: &str, source: &str) -> Result<Located, TableError> {
         match lines.get(i) {
             Some(l) if l.trim() == want => {}
             Some(l) => {
-                return Err(err(source, i + 1, TableErrorKind::Format, format!("expected section `{want}`, found {:?}", l.trim())));
+                return Err(err(
+                    source,
+                    i + 1,
+                    TableErrorKind::Format,
+                    format!("expected section `{want}`, found {:?}", l.trim()),
+                ));
             }
             None => {
                 return Err(err(
@@ -234,7 +249,10 @@ pub fn parse(text: &str, source: &str) -> Result<Located, TableError> {
                         source,
                         Some(format!("line {}, column {}", t.line, t.col)),
                         TableErrorKind::Count,
-                        format!("wrong counts: section `{want}` (line {header_line}) should hold {len} values; {:?} is one too many", t.text),
+                        format!(
+                            "wrong counts: section `{want}` (line {header_line}) should hold {len} values; {:?} is one too many",
+                            t.text
+                        ),
                     ));
                 }
             }
@@ -258,9 +276,16 @@ pub fn parse(text: &str, source: &str) -> Result<Located, TableError> {
     }
     match lines.get(i) {
         Some(l) if l.trim() == "[end]" => {}
-        Some(l) => return Err(err(source, i + 1, TableErrorKind::Format, format!("expected `[end]`, found {:?}", l.trim()))),
+        Some(l) => {
+            return Err(err(source, i + 1, TableErrorKind::Format, format!("expected `[end]`, found {:?}", l.trim())));
+        }
         None => {
-            return Err(err(source, lines.len(), TableErrorKind::Truncated, "truncated: the file ends without `[end]`"));
+            return Err(err(
+                source,
+                lines.len(),
+                TableErrorKind::Truncated,
+                "truncated: the file ends without `[end]`",
+            ));
         }
     }
     if let Some(k) = (i + 1..lines.len()).find(|&k| !lines[k].trim().is_empty()) {

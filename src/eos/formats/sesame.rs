@@ -32,14 +32,18 @@
 //!
 //! [`std_to_string`] writes the M-ANEOS layout (`INDEX`, `RECORD TYPE = 201`, `RECORD
 //! TYPE = 301`, 16-character `1PE16.8` fields, 5 per line). Values carry 9 significant
-//! digits (8 when the exponent has 3 digits, written with `E` so the field keeps a
-//! leading blank), so a write → read cycle reproduces ρ, T, P, E to a relative 5e-9
-//! (5e-8 for values whose magnitude in file units is below 1e-99) plus the rounding of
-//! the unit conversion. The 201 record gets Zbar = Abar = 0 (unknown here),
+//! digits (8 for a negative value with a 3-digit exponent, which is written with `E` and
+//! would otherwise fill the field and touch its neighbour), so a write → read cycle
+//! reproduces ρ, T, P, E, c_s, S to a relative 5e-9 (5e-8 for those negative values
+//! below 1e-99 in file units) plus the rounding of the unit conversion; values that
+//! came from a 9-digit M-ANEOS file come back bit for bit. The 201 record gets Zbar = Abar = 0 (unknown here),
 //! K0 = ρ_ref c_s² in dyn/cm² (as M-ANEOS), MATID 1, DATE 0, VERSION 1. The Helmholtz
 //! column is E − T·S where S is tabulated, else 0 (as in the pyKO water table).
 //! [`ext_to_string`] writes the EXT companion (S, c_s in cm/s, c_v from finite
 //! differences, KPA = 0 meaning "not known"); it needs the entropy.
+
+// NaN-rejecting comparisons (`!(x > 0.0)`) are intended throughout.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 use std::path::{Path, PathBuf};
 
@@ -77,23 +81,19 @@ fn header_value(line: &str, key: &str) -> Option<String> {
 fn parse_file<'a>(text: &'a str, source: &str) -> Result<SesFile<'a>, TableError> {
     let mut records: Vec<Record<'a>> = Vec::new();
     let mut matid = String::from("?");
-    let mut last_line = 0u32;
     for (i, line) in text.lines().enumerate() {
         let ln = i as u32 + 1;
-        last_line = ln;
         let first = line.split_whitespace().next().unwrap_or("");
         if first.eq_ignore_ascii_case("INDEX") || first.eq_ignore_ascii_case("RECORD") {
             let is_index = first.eq_ignore_ascii_case("INDEX");
-            let nwds = header_value(line, "NWDS")
-                .and_then(|v| v.parse::<usize>().ok())
-                .ok_or_else(|| {
-                    TableError::new(
-                        source,
-                        Some(format!("line {ln}")),
-                        TableErrorKind::Format,
-                        format!("record header without a readable `NWDS = n`: {:?}", line.trim()),
-                    )
-                })?;
+            let nwds = header_value(line, "NWDS").and_then(|v| v.parse::<usize>().ok()).ok_or_else(|| {
+                TableError::new(
+                    source,
+                    Some(format!("line {ln}")),
+                    TableErrorKind::Format,
+                    format!("record header without a readable `NWDS = n`: {:?}", line.trim()),
+                )
+            })?;
             let rtype = if is_index {
                 if let Some(m) = header_value(line, "MATID") {
                     matid = m;
@@ -171,7 +171,6 @@ fn parse_file<'a>(text: &'a str, source: &str) -> Result<SesFile<'a>, TableError
             ));
         }
     }
-    let _ = last_line;
     let r201 = records.iter().find(|r| r.rtype == 201).map(|r| r.values.clone());
     let Some(idx301) = records.iter().position(|r| r.rtype == 301) else {
         return Err(TableError::new(source, None, TableErrorKind::Format, "no `RECORD TYPE = 301` in the file"));
