@@ -35,17 +35,24 @@ pub fn debye_integral(x: f64) -> f64 {
     if !(x > 0.0) {
         return 0.0;
     }
-    if x < 1.0 {
-        let x2 = x * x;
-        let mut term = x * x2; // x^(2k+3) for k = 0
-        let mut sum = x * x2 / 3.0 - x2 * x2 / 8.0;
-        for (k, c) in BERNOULLI_OVER_FACTORIAL.iter().enumerate() {
-            term *= x2;
-            let n = 2 * (k + 1) + 3;
-            sum += c * term / n as f64;
-        }
-        return sum;
+    if x < 1.0 { debye_integral_series(x) } else { debye_integral_sum(x) }
+}
+
+/// Small-x Bernoulli series of [`debye_integral`] (accurate for x ≲ 1.5).
+fn debye_integral_series(x: f64) -> f64 {
+    let x2 = x * x;
+    let mut term = x * x2; // x^(2k+3) for k = 0
+    let mut sum = x * x2 / 3.0 - x2 * x2 / 8.0;
+    for (k, c) in BERNOULLI_OVER_FACTORIAL.iter().enumerate() {
+        term *= x2;
+        let n = 2 * (k + 1) + 3;
+        sum += c * term / n as f64;
     }
+    sum
+}
+
+/// Exponential sum of [`debye_integral`] (accurate for x ≳ 0.5, converging faster for larger x).
+fn debye_integral_sum(x: f64) -> f64 {
     let full = PI.powi(4) / 15.0;
     if x > 745.0 {
         return full; // e^{-x} underflows
@@ -169,10 +176,11 @@ mod tests {
         // large-x limit π⁴/(5x³)
         let x = 200.0;
         assert!((debye3(x) - PI.powi(4) / (5.0 * x * x * x)).abs() < 1e-15);
-        // continuity at the series/sum switch
-        let below = debye_integral(1.0 - 1e-12);
-        let above = debye_integral(1.0);
-        assert!((below - above).abs() < 1e-14, "{below} vs {above}");
+        // the two evaluations agree where they overlap (the switch is at x = 1)
+        for x in [0.8, 1.0, 1.2] {
+            let (a, b) = (debye_integral_series(x), debye_integral_sum(x));
+            assert!((a - b).abs() < 2e-16 * a.max(1.0) * 4.0, "x = {x}: {a} vs {b}");
+        }
     }
 
     #[test]
