@@ -158,8 +158,16 @@ fn cmd_run(a: RunArgs) -> i32 {
         Ok(r) => {
             let s = &r.summary;
             let line = format!(
-                "{} cycles, t = {:.6e} s, wall {:.2} s, {:.3e} cell-updates/s on {} threads, mass drift {:.2e}, energy drift {:.2e}",
-                s.cycles, s.model_time, s.wall_seconds, s.cell_updates_per_second, s.threads, s.mass_drift, s.energy_drift
+                "{} cycles, t = {:.6e} s, wall {:.2} s, {:.3e} cell-updates/s on {} threads, mass change {:.2e}, energy change {:.2e}{}{}",
+                s.cycles,
+                s.model_time,
+                s.wall_seconds,
+                s.cell_updates_per_second,
+                s.threads,
+                s.mass_drift,
+                s.energy_drift,
+                if s.eos_clamps > 0 { format!(", {} EOS table lookups clamped", s.eos_clamps) } else { String::new() },
+                if s.void_insertions > 0 { format!(", {} tension failures", s.void_insertions) } else { String::new() }
             );
             match (&r.failure, r.signal) {
                 (None, _) => {

@@ -151,6 +151,25 @@ fn write_snapshot(w: &mut RunWriter, s: &mut Solver, index: usize, diag: &Diagno
     w.write_snapshot(&snap, diag)
 }
 
+/// Clamped table lookups of the run's equations of state (each table counted once).
+fn solver_clamps(s: &Solver) -> u64 {
+    let mut seen: Vec<String> = Vec::new();
+    let mut total = 0;
+    let all: Vec<&crate::eos::Eos> = match &s.materials {
+        Some(m) => m.eos.iter().collect(),
+        None => vec![&s.eos],
+    };
+    for e in all {
+        if let crate::eos::Eos::Table(t) = e {
+            if !seen.iter().any(|x| x == t.source()) {
+                seen.push(t.source().to_string());
+                total += t.clamps().total();
+            }
+        }
+    }
+    total
+}
+
 /// Runs `scene`. Errors before the first cycle (bad output path, existing file) are
 /// `Err`; a failure or interruption during the run is reported in the `RunReport`
 /// with the output kept and marked incomplete.
@@ -243,6 +262,8 @@ pub fn run(scene: &Scene, scene_path: &Path, scene_text: &str, opts: &RunOptions
         energy_drift: rel(last.total_energy(), initial.total_energy()),
         momentum_drift: [(last.momentum_x - initial.momentum_x) / initial.mass, (last.momentum_y - initial.momentum_y) / initial.mass],
         threads,
+        eos_clamps: solver_clamps(&solver),
+        void_insertions: solver.materials.as_ref().map_or(0, |m| m.void_insertions),
     };
     match outcome {
         Ok(()) => {

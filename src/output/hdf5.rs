@@ -226,6 +226,10 @@ pub struct RunSummary {
     pub momentum_drift: [f64; 2],
     /// Number of worker threads used.
     pub threads: usize,
+    /// Lookups outside tabular EOS ranges (clamped and counted), over all tables.
+    pub eos_clamps: u64,
+    /// Tension failures (void insertions) over the run.
+    pub void_insertions: u64,
 }
 
 /// Errors of the run-file writers. Every message names the file and what failed.
@@ -754,6 +758,8 @@ fn stage_summary(root: &Group, s: &RunSummary) -> Result<(), hdf5_pure::Error> {
         "momentum_drift",
         AttrValue::F64Array(s.momentum_drift.to_vec()),
     )?;
+    root.set_attr("eos_clamps", AttrValue::I64(to_i64(s.eos_clamps)))?;
+    root.set_attr("void_insertions", AttrValue::I64(to_i64(s.void_insertions)))?;
     root.set_attr("threads", AttrValue::I64(to_i64(s.threads as u64)))
 }
 
@@ -883,6 +889,8 @@ mod tests {
             energy_drift: -2e-12,
             momentum_drift: [3e-14, -4e-14],
             threads: 2,
+            eos_clamps: 3,
+            void_insertions: 0,
         }
     }
 
