@@ -6,6 +6,7 @@ mod riemann;
 
 use mesoshock::config::parse_scene;
 use mesoshock::hydro::Solver;
+use mesoshock::eos::EquationOfState;
 use mesoshock::setup;
 
 fn solver(text: &str, overrides: &[&str]) -> Solver {
@@ -351,4 +352,67 @@ state = {{ material = "aluminium", density = 2703.0, pressure = 0.0 }}
     assert!((pm - 3.8416e9).abs() < 0.02 * 3.8416e9);
     assert!((um - 250.0).abs() < 0.01 * 250.0);
     assert!(void_left < 1e-6);
+}
+
+/// Spall: a thin flyer (1 mm) onto a thicker target (3 mm), Al on Al at 500 m/s with
+/// free surfaces. The two release waves meet inside the target and put it in tension
+/// (≈ −P_shock, about −3.8 GPa). With min_pressure = −1 GPa the target fails there:
+/// void opens inside it and no material pressure stays below the limit; without it,
+/// the target holds the tension and stays whole.
+#[test]
+fn spall_opens_void_where_tension_exceeds_the_limit() {
+    let scene = |pmin: &str| {
+        format!(
+            r#"
+[grid]
+cells = [700, 2]
+size = [0.007, 2e-5]
+[time]
+end = 1.6e-6
+[boundary]
+x_low = "outflow"
+x_high = "outflow"
+[[materials]]
+name = "aluminium"
+eos = {{ type = "mie_gruneisen", rho0 = 2703.0, c0 = 5350.0, s = 1.34, gamma0 = 2.0, cv = 900.0 }}
+{pmin}
+[initial.background]
+material = "void"
+[[initial.regions]]
+rect = {{ x = [0.001, 0.002], y = [-1.0, 1.0] }}
+state = {{ material = "aluminium", density = 2703.0, pressure = 0.0, velocity = [500.0, 0.0] }}
+[[initial.regions]]
+rect = {{ x = [0.002, 0.005], y = [-1.0, 1.0] }}
+state = {{ material = "aluminium", density = 2703.0, pressure = 0.0 }}
+"#
+        )
+    };
+    let interior_void = |s: &Solver| {
+        let g = &s.state.grid;
+        let vf = &s.materials.as_ref().unwrap().vf0[0];
+        // Material span, then the void inside it.
+        let first = (0..g.nx as isize).find(|&i| vf[g.c(i, 0)] > 0.5).unwrap();
+        let last = (0..g.nx as isize).rev().find(|&i| vf[g.c(i, 0)] > 0.5).unwrap();
+        ((first + 3)..(last - 3)).map(|i| 1.0 - vf[g.c(i, 0)]).sum::<f64>()
+    };
+    let mut strong = solver(&scene(""), &[]);
+    strong.run_until(1.6e-6).unwrap();
+    let mut weak = solver(&scene("min_pressure = -1.0e9"), &[]);
+    let mut p_min: f64 = 0.0;
+    while weak.state.time < 1.6e-6 {
+        weak.cycle(1.6e-6, false).unwrap();
+        let m = weak.materials.as_ref().unwrap();
+        let g = &weak.state.grid;
+        for i in 0..g.nx as isize {
+            let k = g.c(i, 0);
+            if m.vf0[0][k] > 1e-6 {
+                p_min = p_min.min(m.eos[0].pressure_sound(m.rho0[0][k], m.e0[0][k]).0);
+            }
+        }
+    }
+    let (vs, vw) = (interior_void(&strong), interior_void(&weak));
+    let events = weak.materials.as_ref().unwrap().void_insertions;
+    eprintln!("spall: void inside the target {vs:.3} cells without a limit, {vw:.3} cells with min_pressure −1 GPa ({events} failures); lowest pressure after failure {:.3} GPa", p_min / 1e9);
+    assert!(vs < 0.05, "no limit: the target stays whole");
+    assert!(vw > 1.0 && events > 0, "with the limit, a spall gap opens");
 }

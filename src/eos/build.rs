@@ -31,7 +31,7 @@
 //!
 //! ## Grüneisen parameter and Debye temperature
 //!
-//! The ANEOS forms (Thompson & Lauson 1972, SC-RR-710714, eqs. 4.11 and 4.24, as used by
+//! The ANEOS forms (Thompson & Lauson 1972, SC-RR-71-0714, eqs. 4.11 and 4.24, as used by
 //! M-ANEOS with C60 = C61 = 0), with η = ρ/ρ₀:
 //!
 //! ```text
@@ -81,8 +81,8 @@
 //!
 //! ## Choice of cold curve, and what the parameters are fitted to
 //!
-//! Nothing is fitted to ANEOS output. Every parameter is the deck's own (module
-//! [`params`]; the one exception, serpentine's expansion exponent, is documented there),
+//! Nothing is fitted to ANEOS output. Every parameter is the deck's own ([`dunite`],
+//! [`serpentine`]; the one exception, serpentine's expansion exponent, is documented there),
 //! and the cold curve is ANEOS's functional form with ANEOS's constraints. The reason is
 //! the reference: the principal Hugoniots ANEOS makes from these decks are **not** the
 //! decks' linear Us–up laws (dunite: Us = 6.6 + 0.86 up gives 40.8 GPa at 4126 kg/m³
@@ -105,16 +105,29 @@
 //!   states are a "hot solid" with P → 3ρNk_BT (ANEOS: an ideal gas, ρNk_BT), so at
 //!   T > 0 an isotherm has a van der Waals-like loop below ρ₀: P ≈ 3ρNk_BT > 0 at the
 //!   lowest densities, a maximum, then the cohesive tension with its minimum (the loop
-//!   closes near 4000 K for dunite); ANEOS replaces the loop by its Maxwell construction. A hydro
-//!   code reaches such states only by expanding through tension, during which the
-//!   energy rises along the cold curve; an energy below E(ρ, 1 K) at low density is
-//!   off-table and must be clamped by the lookup.
+//!   closes near 4000 K for dunite); ANEOS replaces the loop by its Maxwell
+//!   construction. A hydro code reaches such states only by expanding through tension,
+//!   during which the energy rises along the cold curve; an energy below E(ρ, 1 K) at
+//!   low density is off-table and must be clamped by the lookup.
 //! * **ANEOS's high-temperature interpolation** (ψ term, Thompson & Lauson §IV-3, which
 //!   takes C_v from 3Nk_B towards 3/2 Nk_B), **molecular clusters** (dunite deck),
 //!   **electronic/ionisation terms**: none; C_v → 3Nk_B. At 1000–3000 K this makes our
 //!   heat capacity ≈3 % (serpentine) and ≈8 % (dunite, whose molecular model lowers
 //!   ANEOS's C_v) higher than ANEOS's, the main source of the E differences reported in
 //!   the tests.
+//!
+//! ## Sources
+//!
+//! S. L. Thompson & H. S. Lauson 1972, *Improvements in the Chart D radiation-
+//! hydrodynamic CODE III: Revised analytic equations of state*, SC-RR-71-0714 (cold
+//! curve §III, Grüneisen/Debye §IV); S. L. Thompson 1990, *ANEOS Analytic Equations of
+//! State for Shock Physics Codes: Input Manual*, SAND89-2951 (deck entries); both in
+//! the M-ANEOS repository `docs/` (github.com/isale-code/M-ANEOS, MIT). The exact forms
+//! of C₃₂, C₃₃, the ρ < ρ₀ Grüneisen law and the transition constraints were checked
+//! against the M-ANEOS source (`ANEOS1.f`, `ANEOS2.f`) and against the constants its
+//! listings print (`shared/data/maneos-generated/*.ANEOS.OUTPUT`, DATA ARRAY); the code
+//! here is written from the equations, none is taken from there. Debye functions:
+//! Abramowitz & Stegun 27.1; exponential integrals: A&S 5.1.11, 5.1.22.
 //!
 //! # Tables
 //!
