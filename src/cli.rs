@@ -40,6 +40,9 @@ pub enum Command {
     /// Equation-of-state tables: build our own, inspect, convert between formats.
     #[command(subcommand)]
     Eos(EosCommand),
+    /// Principal Hugoniot of a material from its EOS, optionally porous (ε–α), for
+    /// given particle velocities or impacts (strength neglected).
+    Hugoniot(crate::analysis::hugoniot::HugoniotArgs),
 }
 
 /// `mesoshock eos …`
@@ -126,6 +129,16 @@ pub fn main() -> i32 {
         Command::Run(a) => cmd_run(a),
         Command::Check(a) => cmd_check(a),
         Command::Eos(c) => cmd_eos(c),
+        Command::Hugoniot(a) => match crate::analysis::hugoniot::run(&a) {
+            Ok(text) => {
+                print!("{text}");
+                EXIT_OK
+            }
+            Err(e) => {
+                eprintln!("error: {e}");
+                EXIT_INPUT
+            }
+        },
     }
 }
 

@@ -5,6 +5,7 @@
 //! [`hydro::Solver`], whose cycle is a short list of named stages (CloverLeaf style),
 //! each in its own file under `hydro/`. Writers in [`output`] observe the run.
 
+pub mod analysis;
 pub mod bvals;
 pub mod cli;
 pub mod config;
@@ -13,6 +14,8 @@ pub mod error;
 pub mod grid;
 pub mod hydro;
 pub mod output;
+pub mod porosity;
 pub mod run;
 pub mod setup;
 pub mod state;
+pub mod strength;

@@ -174,8 +174,72 @@ pub struct MaterialSpec {
     pub name: String,
     pub eos: EosSpec,
     /// Most tensile pressure the material sustains (Pa, ≤ 0); below it, void opens
-    /// (spall). Omit for a material that never fails in tension.
+    /// (spall). Omit for a material that never fails in tension (or, with
+    /// `strength`, to take the strength model's tension cut-off).
     pub min_pressure: Option<f64>,
+    /// ε–α porous compaction (PHYSICS.md §3); omit for a non-porous material.
+    pub porosity: Option<PorositySpec>,
+    /// Collins et al. (2004) rock strength (PHYSICS.md §4); omit for a fluid.
+    pub strength: Option<StrengthSpec>,
+}
+
+/// ε–α parameters (iSALE names in brackets).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PorositySpec {
+    /// Initial porosity φ0 ∈ [0, 1) [ALPHA0 = 1/(1 − φ0)].
+    pub porosity: f64,
+    /// Exponential compaction rate κ [KAPPA].
+    #[serde(default = "default_kappa")]
+    pub kappa: f64,
+    /// Volumetric strain at the onset of plastic compaction ε_e < 0 [EPSE0].
+    #[serde(default = "default_eps_e")]
+    pub eps_e: f64,
+    /// Distension at the exponential → power-law transition α_x [ALPHAX].
+    #[serde(default = "one")]
+    pub alpha_x: f64,
+    /// Ratio of porous to solid elastic sound speed χ [CHI].
+    #[serde(default = "one")]
+    pub chi: f64,
+}
+
+fn default_kappa() -> f64 {
+    0.98
+}
+fn default_eps_e() -> f64 {
+    -1e-5
+}
+
+/// Collins et al. (2004) strength parameters; Y in the √J2 sense (iSALE names in
+/// brackets). Omitted keys take the paper's matrix values, or with
+/// `preset = "chondrule"` its chondrule values (METHOD.md §2).
+#[derive(Clone, Debug, Deserialize, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
+pub struct StrengthSpec {
+    /// `"chondrule"` or `"matrix"` (the default): the base parameter set.
+    pub preset: Option<String>,
+    /// Intact cohesion Y0 (Pa) [YINT0].
+    pub cohesion: Option<f64>,
+    /// Intact friction coefficient μ_i [FRICINT].
+    pub friction: Option<f64>,
+    /// Intact strength limit Y_m (Pa) [YLIMINT].
+    pub strength_limit: Option<f64>,
+    /// Damaged cohesion Y_d0 (Pa) [YDAM0].
+    pub damaged_cohesion: Option<f64>,
+    /// Damaged friction coefficient μ_d [FRICDAM].
+    pub damaged_friction: Option<f64>,
+    /// Damaged strength limit Y_dm (Pa) [YLIMDAM].
+    pub damaged_limit: Option<f64>,
+    /// Poisson ratio ν [POIS].
+    pub poisson: Option<f64>,
+    /// Melt temperature at zero pressure T_m0 (K) [TMELT0].
+    pub melt_temperature: Option<f64>,
+    /// Simon constant a (Pa) [ASIMON].
+    pub simon_a: Option<f64>,
+    /// Simon exponent c [CSIMON].
+    pub simon_c: Option<f64>,
+    /// Ohnaka thermal-softening parameter ξ [TFRAC].
+    pub softening_xi: Option<f64>,
 }
 
 /// The reserved material name of empty space.
@@ -247,7 +311,8 @@ pub struct InitialSpec {
 pub struct StateSpec {
     /// Material name (one of `[[materials]]`), or `"void"` (empty space: no other keys).
     pub material: String,
-    /// Density (kg/m³).
+    /// Bulk density (kg/m³). For a porous material it may be omitted: then the
+    /// solid reference density over the initial distension, ρ_s0/α0.
     #[serde(default)]
     pub density: Option<f64>,
     /// Pressure (Pa).
@@ -348,4 +413,4 @@ impl Default for OutputSpec {
     }
 }
 
-pub use validate::validate;
+pub use validate::{strength_params, validate};

@@ -111,10 +111,17 @@ pub fn validate(s: &Scene) -> Check {
             return fail(format!("{key}.name"), format!("value \"{}\" is used by two materials; names must be unique", m.name));
         }
         validate_eos(&format!("{key}.eos"), &m.eos)?;
+        if let Some(ps) = &m.porosity {
+            crate::porosity::EpsAlpha::from_porosity(ps.porosity, ps.eps_e, ps.kappa, ps.alpha_x, ps.chi).map_err(|e| (format!("{key}.porosity"), e))?;
+        }
+        if let Some(ss) = &m.strength {
+            strength_params(ss).map_err(|e| (format!("{key}.strength"), e))?;
+        }
     }
 
     let names: Vec<&str> = s.materials.iter().map(|m| m.name.as_str()).collect();
-    validate_state("initial.background", &s.initial.background, &names)?;
+    let porous: Vec<&str> = s.materials.iter().filter(|m| m.porosity.is_some()).map(|m| m.name.as_str()).collect();
+    validate_state("initial.background", &s.initial.background, &names, &porous)?;
     for (i, r) in s.initial.regions.iter().enumerate() {
         let key = format!("initial.regions.{i}");
         let shapes = [r.rect.is_some(), r.half_plane.is_some(), r.disk.is_some()].iter().filter(|x| **x).count();
@@ -139,7 +146,7 @@ pub fn validate(s: &Scene) -> Check {
             finite(&format!("{key}.disk.centre"), &d.centre)?;
             positive(&format!("{key}.disk.radius"), d.radius)?;
         }
-        validate_state(&format!("{key}.state"), &r.state, &names)?;
+        validate_state(&format!("{key}.state"), &r.state, &names, &porous)?;
     }
     for (i, d) in s.initial.energy_deposits.iter().enumerate() {
         let key = format!("initial.energy_deposits.{i}");
@@ -163,7 +170,7 @@ pub fn validate(s: &Scene) -> Check {
     Ok(())
 }
 
-fn validate_state(key: &str, st: &StateSpec, names: &[&str]) -> Check {
+fn validate_state(key: &str, st: &StateSpec, names: &[&str], porous: &[&str]) -> Check {
     if st.material == super::VOID {
         if st.density.is_some() || st.pressure.is_some() || st.internal_energy.is_some() || st.radial_velocity.is_some() || st.velocity != [0.0, 0.0] {
             return fail(key, "a \"void\" state takes no density, pressure, energy or velocity");
@@ -175,6 +182,7 @@ fn validate_state(key: &str, st: &StateSpec, names: &[&str]) -> Check {
     }
     match st.density {
         Some(d) => positive(&format!("{key}.density"), d)?,
+        None if porous.contains(&st.material.as_str()) => {}
         None => return fail(key, "give `density` (kg/m³)"),
     }
     match (st.pressure, st.internal_energy) {
@@ -236,4 +244,31 @@ fn validate_eos(key: &str, e: &EosSpec) -> Check {
             non_negative(&format!("{key}.gamma0"), *gamma0)
         }
     }
+}
+
+/// The strength parameters of a spec: the preset, overridden key by key, validated.
+pub fn strength_params(ss: &super::StrengthSpec) -> Result<crate::strength::StrengthParams, String> {
+    let mut p = match ss.preset.as_deref() {
+        None | Some("matrix") => crate::strength::StrengthParams::matrix(ss.melt_temperature.unwrap_or(1373.0)),
+        Some("chondrule") => crate::strength::StrengthParams::chondrule(),
+        Some(other) => return Err(format!("preset \"{other}\": allowed are \"chondrule\" and \"matrix\"")),
+    };
+    let set = |slot: &mut f64, v: Option<f64>| {
+        if let Some(v) = v {
+            *slot = v;
+        }
+    };
+    set(&mut p.cohesion, ss.cohesion);
+    set(&mut p.friction, ss.friction);
+    set(&mut p.strength_limit, ss.strength_limit);
+    set(&mut p.damaged_cohesion, ss.damaged_cohesion);
+    set(&mut p.damaged_friction, ss.damaged_friction);
+    set(&mut p.damaged_limit, ss.damaged_limit);
+    set(&mut p.poisson, ss.poisson);
+    set(&mut p.melt_temperature, ss.melt_temperature);
+    set(&mut p.simon_a, ss.simon_a);
+    set(&mut p.simon_c, ss.simon_c);
+    set(&mut p.softening_xi, ss.softening_xi);
+    p.validate()?;
+    Ok(p)
 }

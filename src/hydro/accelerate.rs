@@ -37,3 +37,42 @@ pub fn accelerate(
         if m > 0.0 { (u0[k] + dt * fx / m, v0[k] + dt * fy / m) } else { (0.0, 0.0) }
     });
 }
+
+/// As [`accelerate`], with the deviatoric stress s of each cell added to the corner
+/// forces: F_k,i = −σ_ij ∂A/∂x_k,j with σ = −(P + q) I + s (PHYSICS.md §1.4), which
+/// on a rectangle adds (s_xx Δy ± s_xy Δx)/2 terms at each corner.
+#[allow(clippy::too_many_arguments)]
+pub fn accelerate_deviatoric(
+    g: &Grid,
+    dt: f64,
+    rho0: &[f64],
+    p: &[f64],
+    q: &[f64],
+    kh: Option<(&[f64], &[f64])>,
+    dev: Option<(&[f64], &[f64], &[f64])>,
+    u0: &[f64],
+    v0: &[f64],
+    u1: &mut [f64],
+    v1: &mut [f64],
+) {
+    let Some((sxx, syy, sxy)) = dev else {
+        return accelerate(g, dt, rho0, p, q, kh, u0, v0, u1, v1);
+    };
+    let s = g.stride();
+    let vol = g.cell_volume();
+    let (hx, hy) = (0.5 * g.dy, 0.5 * g.dx);
+    par_fill2(g, u1, v1, (0, g.nx as isize), (0, g.ny as isize), |k, _, _| {
+        let (sw, se, nw, ne) = (k - s - 1, k - s, k - 1, k);
+        let m = 0.25 * vol * ((rho0[sw] + rho0[se]) + (rho0[nw] + rho0[ne]));
+        // σ_xx = −(P + q) + s_xx, σ_yy = −(P + q) + s_yy, σ_xy = s_xy.
+        let sx = |c: usize| sxx[c] - (p[c] + q[c]);
+        let sy = |c: usize| syy[c] - (p[c] + q[c]);
+        let mut fx = hx * ((sx(ne) + sx(se)) - (sx(nw) + sx(sw))) + hy * ((sxy[ne] + sxy[nw]) - (sxy[sw] + sxy[se]));
+        let mut fy = hy * ((sy(ne) + sy(nw)) - (sy(sw) + sy(se))) + hx * ((sxy[ne] + sxy[se]) - (sxy[nw] + sxy[sw]));
+        if let Some((kx, ky)) = kh {
+            fx += (kx[nw] + kx[se]) - (kx[ne] + kx[sw]);
+            fy += (ky[nw] + ky[se]) - (ky[ne] + ky[sw]);
+        }
+        if m > 0.0 { (u0[k] + dt * fx / m, v0[k] + dt * fy / m) } else { (0.0, 0.0) }
+    });
+}

@@ -190,7 +190,26 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
     let du = d as usize;
     let (ir, jr2) = spans(dir, (0, na - 1), (0, nc - 1));
     for m in 0..mats.count() {
-        let [t0, t1, t2] = &mut mats.tmp;
+        let [t0, t1, t2, t3, t4] = &mut mats.tmp;
+        if mats.porosity[m].is_some() {
+            // Distension and volumetric strain move with the material's volume, at
+            // donor values: a volume-weighted mean, so α stays within [1, α0].
+            let (vf, fv, a, ev) = (&mats.vf1[m], &mats.vflux[di][m], &mats.alpha1[m], &mats.epsv1[m]);
+            let donor = |f: usize| if fv[f] > 0.0 { f - du } else { f };
+            par_fill_n(g, [&mut *t3, &mut *t4], ir, jr2, |k, _, _| {
+                let v_pre = vf[k] * pre[k];
+                let v = v_pre + fv[k] - fv[k + du];
+                if v <= 0.0 {
+                    return [a[k], ev[k]];
+                }
+                let (din, dout) = (donor(k), donor(k + du));
+                let alpha = (a[k] * v_pre + fv[k] * a[din] - fv[k + du] * a[dout]) / v;
+                let eps = (ev[k] * v_pre + fv[k] * ev[din] - fv[k + du] * ev[dout]) / v;
+                [alpha.max(1.0), eps]
+            });
+            std::mem::swap(&mut mats.alpha1[m], t3);
+            std::mem::swap(&mut mats.epsv1[m], t4);
+        }
         {
             let (vf, rho, e) = (&mats.vf1[m], &mats.rho1[m], &mats.e1[m]);
             let (fv, fm, fe) = (&mats.vflux[di][m], &mats.mflux[m], &mats.eflux[m]);

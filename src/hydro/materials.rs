@@ -21,6 +21,7 @@
 use super::kernel::{par_fill2, par_fill_n};
 use crate::eos::{EquationOfState, Eos};
 use crate::grid::Grid;
+use crate::porosity::EpsAlpha;
 
 /// Volume fraction below which a material counts as absent.
 pub const F_EPS: f64 = 1e-12;
@@ -41,7 +42,7 @@ pub struct MaterialState {
     pub p: Vec<Vec<f64>>,
     pub c: Vec<Vec<f64>>,
     /// Scratch of cell shape (per call).
-    pub tmp: [Vec<f64>; 3],
+    pub tmp: [Vec<f64>; 5],
     /// Tension events (void insertions) so far.
     pub void_insertions: u64,
     /// PLIC half-planes of each phase (materials, then void) in mixed cells.
@@ -59,6 +60,16 @@ pub struct MaterialState {
     pub plic: bool,
     /// Pressure-relaxation iterations after the equal-strain step (0 = off).
     pub relax_iterations: u32,
+    /// ε–α compaction model of each material (None: non-porous).
+    pub porosity: Vec<Option<EpsAlpha>>,
+    /// Distension α = ρ_s/ρ and volumetric strain ε_v of porous materials at both
+    /// levels (empty arrays for non-porous materials).
+    pub alpha0: Vec<Vec<f64>>,
+    pub alpha1: Vec<Vec<f64>>,
+    pub epsv0: Vec<Vec<f64>>,
+    pub epsv1: Vec<Vec<f64>>,
+    /// Cell deviatoric stress, damage and plastic strain, when a material has strength.
+    pub stress: Option<super::strength_stage::StressState>,
 }
 
 impl MaterialState {
@@ -78,7 +89,7 @@ impl MaterialState {
             e1: z(),
             p: z(),
             c: z(),
-            tmp: [vec![0.0; g.len()], vec![0.0; g.len()], vec![0.0; g.len()]],
+            tmp: [vec![0.0; g.len()], vec![0.0; g.len()], vec![0.0; g.len()], vec![0.0; g.len()], vec![0.0; g.len()]],
             void_insertions: 0,
             planes: (0..=m).map(|_| vec![super::interface::HalfPlane { nx: 0.0, ny: 0.0, d: 0.0 }; g.len()]).collect(),
             mixed: vec![0; g.len()],
@@ -87,6 +98,12 @@ impl MaterialState {
             eflux: z(),
             plic: true,
             relax_iterations: 0,
+            porosity: vec![None; m],
+            alpha0: vec![Vec::new(); m],
+            alpha1: vec![Vec::new(); m],
+            epsv0: vec![Vec::new(); m],
+            epsv1: vec![Vec::new(); m],
+            stress: None,
         }
     }
 
@@ -94,14 +111,29 @@ impl MaterialState {
         self.names.len()
     }
 
+    /// Makes material `m` porous with the ε–α model; α starts at α0, ε_v at 0.
+    pub fn set_porous(&mut self, g: &Grid, m: usize, model: EpsAlpha) {
+        self.alpha0[m] = vec![model.alpha0; g.len()];
+        self.alpha1[m] = vec![model.alpha0; g.len()];
+        self.epsv0[m] = vec![0.0; g.len()];
+        self.epsv1[m] = vec![0.0; g.len()];
+        self.porosity[m] = Some(model);
+    }
+
+    /// Whether any material is porous (the `compaction` stage runs).
+    pub fn any_porous(&self) -> bool {
+        self.porosity.iter().any(Option::is_some)
+    }
+
     /// Per-material P, c (level `0` fields) and the cell's partial pressure
     /// Σ f_m P_m and sound speed max_m c_m (over present materials).
     pub fn eos(&mut self, g: &Grid, p_cell: &mut [f64], c_cell: &mut [f64]) {
         let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
         for m in 0..self.count() {
-            let (vf, rho, e, eos) = (&self.vf0[m], &self.rho0[m], &self.e0[m], &self.eos[m]);
+            let (vf, rho, e, eos, alpha) = (&self.vf0[m], &self.rho0[m], &self.e0[m], &self.eos[m], &self.alpha0[m]);
+            let ea = self.porosity[m].as_ref();
             crate::with_eos!(eos, model => par_fill2(g, &mut self.p[m], &mut self.c[m], all.0, all.1, |k, _, _| {
-                if vf[k] > F_EPS { model.pressure_sound(rho[k], e[k]) } else { (0.0, 0.0) }
+                if vf[k] > F_EPS { porous_state(model, ea, rho[k], e[k], alpha.get(k).copied().unwrap_or(1.0)) } else { (0.0, 0.0) }
             }));
         }
         let (vf, p, c) = (&self.vf0, &self.p, &self.c);
@@ -113,24 +145,32 @@ impl MaterialState {
         let mut events = 0;
         let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
         for m in 0..self.count() {
-            let Some(pmin) = self.min_pressure[m] else { continue };
+            let fixed = self.min_pressure[m];
+            let stress = self.stress.as_ref();
+            if fixed.is_none() && stress.is_none_or(|s| s.params[m].is_none()) {
+                continue;
+            }
+            // A stated limit, else the strength model's tension cut-off at the cell's damage.
+            let pmin_at = |k: usize| fixed.or_else(|| stress.and_then(|s| s.min_pressure(m, k))).unwrap_or(f64::NEG_INFINITY);
             let (vf, rho, e, p, eos) = (&self.vf0[m], &self.rho0[m], &self.e0[m], &self.p[m], &self.eos[m]);
             let failing = (0..g.ny as isize).flat_map(|j| (0..g.nx as isize).map(move |i| (i, j))).filter(|&(i, j)| {
                 let k = g.c(i, j);
-                vf[k] > F_EPS && p[k] < pmin
+                vf[k] > F_EPS && p[k] < pmin_at(k)
             });
             let cells: Vec<usize> = failing.map(|(i, j)| g.c(i, j)).collect();
             if cells.is_empty() {
                 continue;
             }
             events += cells.len() as u64;
-            let [t0, t1, t2] = &mut self.tmp;
+            let [t0, t1, t2, _, _] = &mut self.tmp;
             t0.copy_from_slice(vf);
             t1.copy_from_slice(rho);
             t2.copy_from_slice(p);
             let _ = all;
+            let (ea, alpha) = (self.porosity[m].as_ref(), &self.alpha0[m]);
             for &k in &cells {
-                let rho_new = relax_to_pressure(eos, rho[k], e[k], pmin);
+                let pmin = pmin_at(k);
+                let rho_new = relax_to_pressure(eos, ea, alpha.get(k).copied().unwrap_or(1.0), rho[k], e[k], pmin);
                 t0[k] = vf[k] * rho[k] / rho_new;
                 t1[k] = rho_new;
                 t2[k] = pmin;
@@ -179,9 +219,10 @@ impl MaterialState {
     pub fn eos_level1(&mut self, g: &Grid) {
         let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
         for m in 0..self.count() {
-            let (vf, rho, e, eos) = (&self.vf1[m], &self.rho1[m], &self.e1[m], &self.eos[m]);
+            let (vf, rho, e, eos, alpha) = (&self.vf1[m], &self.rho1[m], &self.e1[m], &self.eos[m], &self.alpha0[m]);
+            let ea = self.porosity[m].as_ref();
             crate::with_eos!(eos, model => par_fill2(g, &mut self.p[m], &mut self.c[m], all.0, all.1, |k, _, _| {
-                if vf[k] > F_EPS { model.pressure_sound(rho[k], e[k]) } else { (0.0, 0.0) }
+                if vf[k] > F_EPS { porous_state(model, ea, rho[k], e[k], alpha.get(k).copied().unwrap_or(1.0)) } else { (0.0, 0.0) }
             }));
         }
     }
@@ -253,7 +294,8 @@ impl MaterialState {
                         self.e1[m][k] -= pstar * d / (self.rho1[m][k] * f);
                         self.rho1[m][k] *= f / fnew;
                         self.vf1[m][k] = fnew;
-                        let (p, c) = self.eos[m].pressure_sound(self.rho1[m][k], self.e1[m][k]);
+                        let alpha = self.alpha0[m].get(k).copied().unwrap_or(1.0);
+                        let (p, c) = porous_state(&self.eos[m], self.porosity[m].as_ref(), self.rho1[m][k], self.e1[m][k], alpha);
                         self.p[m][k] = p;
                         self.c[m][k] = c;
                     }
@@ -262,11 +304,47 @@ impl MaterialState {
         }
     }
 
+    /// Stage `compaction` (ε–α, PHYSICS.md §3.4): each porous material's volumetric
+    /// strain this step, Δε_v = ln(ρ⁰/ρ¹) of its bulk density, moves its distension
+    /// along the history-robust ε–α curve; the pressure follows as P = P_s(αρ, e)/α
+    /// and the heat of crushing comes from the P dV work already in e (§3.6). The
+    /// thermal-strain correction of §3.4 (unconfirmed in the papers) is not applied.
+    pub fn compaction(&mut self, g: &Grid) {
+        let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
+        for m in 0..self.count() {
+            let Some(ea) = self.porosity[m].clone() else { continue };
+            let (vf, r0, r1, a0, e0) = (&self.vf1[m], &self.rho0[m], &self.rho1[m], &self.alpha0[m], &self.epsv0[m]);
+            par_fill2(g, &mut self.alpha1[m], &mut self.epsv1[m], all.0, all.1, |k, _, _| {
+                if vf[k] <= F_EPS || r1[k] <= 0.0 || r0[k] <= 0.0 {
+                    return (a0[k], e0[k]);
+                }
+                let d_eps = (r0[k] / r1[k]).ln();
+                (ea.update(a0[k], e0[k], d_eps), e0[k] + d_eps)
+            });
+        }
+    }
+
     /// Swaps levels after the remap.
     pub fn reset(&mut self) {
+        std::mem::swap(&mut self.alpha0, &mut self.alpha1);
+        std::mem::swap(&mut self.epsv0, &mut self.epsv1);
         std::mem::swap(&mut self.vf0, &mut self.vf1);
         std::mem::swap(&mut self.rho0, &mut self.rho1);
         std::mem::swap(&mut self.e0, &mut self.e1);
+    }
+}
+
+/// Pressure and sound speed of a material of bulk density `rho` and distension
+/// `alpha`: P = P_s(αρ, e)/α, c = c_s(αρ, e)·[1 + (χ−1)(α−1)/(α0−1)] (PHYSICS.md §3.5,
+/// Carroll & Holt 1972); the solid EOS alone for non-porous materials.
+#[inline(always)]
+pub fn porous_state<E: EquationOfState>(eos: &E, ea: Option<&EpsAlpha>, rho: f64, e: f64, alpha: f64) -> (f64, f64) {
+    match ea {
+        None => eos.pressure_sound(rho, e),
+        Some(model) => {
+            let (ps, cs) = eos.pressure_sound(alpha * rho, e);
+            (ps / alpha, cs * model.sound_factor(alpha))
+        }
     }
 }
 
@@ -302,18 +380,19 @@ fn material_share(vf: &[Vec<f64>], p: &[Vec<f64>], k: usize, m: usize, vol: f64,
 
 /// Density at which the material reaches pressure `pmin` at specific energy `e`,
 /// starting from `rho` where P < pmin (bisection on a doubling bracket).
-fn relax_to_pressure(eos: &Eos, rho: f64, e: f64, pmin: f64) -> f64 {
+fn relax_to_pressure(eos: &Eos, ea: Option<&EpsAlpha>, alpha: f64, rho: f64, e: f64, pmin: f64) -> f64 {
+    let p = |r: f64| porous_state(eos, ea, r, e, alpha).0;
     let (mut lo, mut hi) = (rho, rho);
     for _ in 0..60 {
         hi *= 1.1;
-        if eos.pressure_sound(hi, e).0 >= pmin {
+        if p(hi) >= pmin {
             break;
         }
         lo = hi;
     }
     for _ in 0..60 {
         let mid = 0.5 * (lo + hi);
-        if eos.pressure_sound(mid, e).0 < pmin { lo = mid } else { hi = mid }
+        if p(mid) < pmin { lo = mid } else { hi = mid }
     }
     hi
 }

@@ -20,6 +20,7 @@ pub mod interface;
 pub mod kernel;
 pub mod materials;
 mod pdv;
+pub mod strength_stage;
 mod timestep;
 mod viscosity;
 
@@ -147,6 +148,8 @@ pub enum Stage {
     AdvecMom,
     ResetField,
     VoidInsertion,
+    Compaction,
+    Strength,
 }
 
 impl Stage {
@@ -163,6 +166,8 @@ impl Stage {
             Stage::AdvecCell => "advec_cell",
             Stage::AdvecMaterials => "advec_materials",
             Stage::VoidInsertion => "void_insertion",
+            Stage::Compaction => "compaction",
+            Stage::Strength => "strength",
             Stage::AdvecMom => "advec_mom",
             Stage::ResetField => "reset_field",
         }
@@ -173,18 +178,26 @@ impl Stage {
 /// Single-material scenes without void skip all interface work.
 pub fn stage_list(params: &Params, mats: Option<&MaterialState>) -> Vec<Stage> {
     let mut stages = vec![Stage::Eos];
-    if mats.is_some_and(|m| m.min_pressure.iter().any(Option::is_some)) {
+    if mats.is_some_and(|m| m.min_pressure.iter().any(Option::is_some) || m.stress.is_some()) {
         stages.push(Stage::VoidInsertion);
     }
     if params.viscosity_linear > 0.0 || params.viscosity_quadratic > 0.0 {
         stages.push(Stage::Viscosity);
     }
-    stages.extend([Stage::Timestep, Stage::PdvPredict]);
+    stages.push(Stage::Timestep);
+    if mats.is_some_and(|m| m.stress.is_some()) {
+        stages.push(Stage::Strength);
+    }
+    stages.push(Stage::PdvPredict);
     if params.hourglass > 0.0 {
         stages.push(Stage::Hourglass);
     }
     let advect = if mats.is_some() { Stage::AdvecMaterials } else { Stage::AdvecCell };
-    stages.extend([Stage::Accelerate, Stage::FluxCalc, Stage::PdvCorrect, advect, Stage::AdvecMom, Stage::ResetField]);
+    stages.extend([Stage::Accelerate, Stage::FluxCalc, Stage::PdvCorrect]);
+    if mats.is_some_and(MaterialState::any_porous) {
+        stages.push(Stage::Compaction);
+    }
+    stages.extend([advect, Stage::AdvecMom, Stage::ResetField]);
     stages
 }
 
@@ -251,6 +264,9 @@ impl Solver {
             for a in m.vf0.iter_mut().chain(m.rho0.iter_mut()).chain(m.e0.iter_mut()) {
                 bc.fill_cells(&g, a);
             }
+            for a in m.alpha0.iter_mut().chain(m.epsv0.iter_mut()).filter(|a| !a.is_empty()) {
+                bc.fill_cells(&g, a);
+            }
         }
         bc.enforce_walls(&g, &mut state.xvel0, &mut state.yvel0);
         bc.fill_nodes(&g, &mut state.xvel0, Component::X);
@@ -272,6 +288,14 @@ impl Solver {
     /// The stable time step of the current state (before growth caps), and its cell.
     pub fn stable_dt(&mut self) -> (f64, (isize, isize)) {
         self.stage_eos();
+        if let Some(t) = self.materials.as_ref().and_then(|m| m.stress.as_ref()) {
+            // With strength the time step takes the longitudinal speed c_L² = c² + 4G/(3ρ).
+            let g = &self.state.grid;
+            let rho = &self.state.density0;
+            kernel::par_update(g, &mut self.state.soundspeed, (0, g.nx as isize - 1), (0, g.ny as isize - 1), |k, c| {
+                if rho[k] > 0.0 { (c * c + 4.0 * t.shear[k] / (3.0 * rho[k])).sqrt() } else { c }
+            });
+        }
         let s = &mut self.state;
         let p = &self.params;
         let g = &s.grid;
@@ -343,6 +367,16 @@ impl Solver {
         }
         if dt < self.params.dt_min && dt < t_stop - self.state.time {
             return Err(SolverError::TimestepCollapse { dt, floor: self.params.dt_min, cell, time: self.state.time, cycle: self.state.cycle });
+        }
+        if let Some(m) = self.materials.as_mut() {
+            if let Some(mut st) = m.stress.take() {
+                let g = self.state.grid.clone();
+                st.update(&g, dt, m, &self.state.xvel0, &self.state.yvel0);
+                for a in [&mut st.sxx, &mut st.syy, &mut st.sxy, &mut st.szz] {
+                    self.bc.fill_cells(&g, a);
+                }
+                m.stress = Some(st);
+            }
         }
         if self.materials.is_some() {
             self.lagrangian_step_materials(dt);
@@ -427,7 +461,8 @@ impl Solver {
             hourglass::hourglass_modes(&g, p.hourglass, &s.density0, &s.soundspeed, &s.xvel0, &s.yvel0, &mut ws.kh_x, &mut ws.kh_y);
         }
         let kh = hourglass.then(|| (&ws.kh_x[..], &ws.kh_y[..]));
-        accelerate::accelerate(&g, dt, &s.density0, &s.pressure, &s.viscosity, kh, &s.xvel0, &s.yvel0, &mut s.xvel1, &mut s.yvel1);
+        let dev = mats.stress.as_ref().map(|t| (&t.sxx[..], &t.syy[..], &t.sxy[..]));
+        accelerate::accelerate_deviatoric(&g, dt, &s.density0, &s.pressure, &s.viscosity, kh, dev, &s.xvel0, &s.yvel0, &mut s.xvel1, &mut s.yvel1);
         bc.enforce_walls(&g, &mut s.xvel1, &mut s.yvel1);
         bc.fill_nodes(&g, &mut s.xvel1, Component::X);
         bc.fill_nodes(&g, &mut s.yvel1, Component::Y);
@@ -435,19 +470,32 @@ impl Solver {
         if hourglass {
             hourglass::hourglass_work(&g, dt, &ws.kh_x, &ws.kh_y, &s.xvel0, &s.yvel0, &s.xvel1, &s.yvel1, &mut ws.hg_work);
         }
+        if let Some(t) = mats.stress.as_ref() {
+            t.work(&g, dt, &s.xvel0, &s.yvel0, &s.xvel1, &s.yvel1, &mut ws.heat);
+            if hourglass {
+                let hg = &ws.hg_work;
+                kernel::par_update(&g, &mut ws.heat, all.0, all.1, |k, w| w + hg[k]);
+            }
+        }
         {
             let (fx, fy) = (&ws.vol_flux_x, &ws.vol_flux_y);
             kernel::par_fill(&g, &mut ws.cell_a, all.0, all.1, |k, _, _| (fx[k + 1] - fx[k]) + (fy[k + st] - fy[k]));
         }
-        let work = hourglass.then_some(&ws.hg_work[..]);
+        let work = if mats.stress.is_some() { Some(&ws.heat[..]) } else { hourglass.then_some(&ws.hg_work[..]) };
         mats.mixed_pdv(&g, &ws.cell_a, &s.viscosity, work, &s.density0);
         if mats.relax_iterations > 0 {
             mats.eos_level1(&g);
             mats.relax_pressures(&g);
         }
+        if mats.any_porous() {
+            mats.compaction(&g);
+        }
         let _ = vol;
         mats.means_level1(&g, &mut s.density1, &mut s.energy1);
         for a in mats.vf1.iter_mut().chain(mats.rho1.iter_mut()).chain(mats.e1.iter_mut()) {
+            bc.fill_cells(&g, a);
+        }
+        for a in mats.alpha1.iter_mut().chain(mats.epsv1.iter_mut()).filter(|a| !a.is_empty()) {
             bc.fill_cells(&g, a);
         }
         bc.fill_cells(&g, &mut s.density1);
@@ -475,6 +523,15 @@ impl Solver {
                 advec_materials::advec_materials(&g, dir, first, m, &mut self.ws, &mut s.density1, &mut s.energy1);
                 for a in m.vf1.iter_mut().chain(m.rho1.iter_mut()).chain(m.e1.iter_mut()) {
                     self.bc.fill_cells(&g, a);
+                }
+                for a in m.alpha1.iter_mut().chain(m.epsv1.iter_mut()).filter(|a| !a.is_empty()) {
+                    self.bc.fill_cells(&g, a);
+                }
+                if let Some(t) = m.stress.as_mut() {
+                    t.advect(&g, dir.offset(&g), &self.ws.mass_flux, &s.density1, &self.ws.post_vol);
+                    for a in [&mut t.sxx, &mut t.syy, &mut t.sxy, &mut t.szz, &mut t.damage, &mut t.plastic] {
+                        self.bc.fill_cells(&g, a);
+                    }
                 }
             }
         }

@@ -54,12 +54,13 @@ pub fn params(scene: &Scene) -> Params {
     }
 }
 
-/// Point state of a non-void spec: (ρ, e, u, v).
-fn point_state(spec: &StateSpec, eos: &Eos, x: f64, y: f64) -> (f64, f64, f64, f64) {
-    let rho = spec.density.expect("validated: non-void states have a density");
+/// Point state of a non-void spec: (ρ, e, u, v). `alpha0` is the material's initial
+/// distension (1 if non-porous): a porous material's pressure P = P_s(α0 ρ, e)/α0.
+fn point_state(spec: &StateSpec, eos: &Eos, alpha0: f64, x: f64, y: f64) -> (f64, f64, f64, f64) {
+    let rho = spec.density.unwrap_or_else(|| eos.reference_density() / alpha0);
     let e = match (spec.internal_energy, spec.pressure) {
         (Some(e), _) => e,
-        (None, Some(p)) => eos.energy_from_pressure(rho, p),
+        (None, Some(p)) => eos.energy_from_pressure(alpha0 * rho, alpha0 * p),
         (None, None) => unreachable!("validated: pressure or internal_energy"),
     };
     let (u, v) = match &spec.radial_velocity {
@@ -97,10 +98,24 @@ fn material_index(scene: &Scene, spec: &StateSpec) -> Option<usize> {
     scene.materials.iter().position(|m| m.name == spec.material)
 }
 
-/// Whether a scene needs the multi-material machinery: several materials or void.
+/// Whether a scene needs the per-material machinery: several materials, void, or a
+/// porous or strong material (whose history variables live per material).
 pub fn is_multi_material(scene: &Scene) -> bool {
     let void = |st: &StateSpec| st.material == crate::config::VOID;
-    scene.materials.len() > 1 || void(&scene.initial.background) || scene.initial.regions.iter().any(|r| void(&r.state))
+    scene.materials.len() > 1
+        || scene.materials.iter().any(|m| m.porosity.is_some() || m.strength.is_some())
+        || void(&scene.initial.background)
+        || scene.initial.regions.iter().any(|r| void(&r.state))
+}
+
+/// Initial distension of each material (1 for non-porous ones).
+fn initial_distension(scene: &Scene) -> Vec<f64> {
+    scene.materials.iter().map(|m| m.porosity.as_ref().map_or(1.0, |p| 1.0 / (1.0 - p.porosity))).collect()
+}
+
+/// The ε–α model of a material spec.
+pub fn porosity_model(spec: &crate::config::PorositySpec) -> crate::porosity::EpsAlpha {
+    crate::porosity::EpsAlpha::from_porosity(spec.porosity, spec.eps_e, spec.kappa, spec.alpha_x, spec.chi).expect("validated")
 }
 
 /// Sub-sampled sums of the points of a rectangle: per material (count, Σρ, Σρe),
@@ -112,7 +127,7 @@ struct Samples {
     mom: (f64, f64),
 }
 
-fn sample(scene: &Scene, eos: &[Eos], g: &Grid, n: usize, x0: f64, y0: f64) -> Samples {
+fn sample(scene: &Scene, eos: &[Eos], alpha0: &[f64], g: &Grid, n: usize, x0: f64, y0: f64) -> Samples {
     let nm = eos.len();
     let mut out = Samples { count: vec![0.0; nm], mass: vec![0.0; nm], energy: vec![0.0; nm], mom: (0.0, 0.0) };
     for b in 0..n {
@@ -121,7 +136,7 @@ fn sample(scene: &Scene, eos: &[Eos], g: &Grid, n: usize, x0: f64, y0: f64) -> S
             let y = y0 + (b as f64 + 0.5) / n as f64 * g.dy;
             let spec = spec_at(scene, x, y);
             let Some(m) = material_index(scene, spec) else { continue };
-            let (rho, e, u, v) = point_state(spec, &eos[m], x, y);
+            let (rho, e, u, v) = point_state(spec, &eos[m], alpha0[m], x, y);
             out.count[m] += 1.0;
             out.mass[m] += rho;
             out.energy[m] += rho * e;
@@ -142,17 +157,27 @@ pub fn initial_state(scene: &Scene, g: &Grid, eos: &[Eos]) -> (State, Option<Mat
     let n = scene.numerics.init_subsamples as usize;
     let cnt = (n * n) as f64;
     let multi = is_multi_material(scene);
+    let alpha0 = initial_distension(scene);
     let mut mats = multi.then(|| {
         let names = scene.materials.iter().map(|m| m.name.clone()).collect();
         let pmin = scene.materials.iter().map(|m| m.min_pressure).collect();
         let mut ms = MaterialState::new(g, names, eos.to_vec(), pmin);
         ms.plic = scene.numerics.interface == "plic";
         ms.relax_iterations = if scene.numerics.mixed_cell_closure == "pressure_relaxation" { 3 } else { 0 };
+        for (m, spec) in scene.materials.iter().enumerate() {
+            if let Some(ps) = &spec.porosity {
+                ms.set_porous(g, m, porosity_model(ps));
+            }
+        }
+        let strength: Vec<_> = scene.materials.iter().map(|m| m.strength.as_ref().map(|s| crate::config::strength_params(s).expect("validated"))).collect();
+        if strength.iter().any(Option::is_some) {
+            ms.stress = Some(crate::hydro::strength_stage::StressState::new(g, strength));
+        }
         ms
     });
     for j in 0..g.ny as isize {
         for i in 0..g.nx as isize {
-            let sm = sample(scene, eos, g, n, g.xn(i), g.yn(j));
+            let sm = sample(scene, eos, &alpha0, g, n, g.xn(i), g.yn(j));
             let k = g.c(i, j);
             let (mass, energy): (f64, f64) = (sm.mass.iter().sum(), sm.energy.iter().sum());
             st.density0[k] = mass / cnt;
@@ -174,7 +199,7 @@ pub fn initial_state(scene: &Scene, g: &Grid, eos: &[Eos]) -> (State, Option<Mat
     }
     for j in 0..=g.ny as isize {
         for i in 0..=g.nx as isize {
-            let sm = sample(scene, eos, g, n, g.xn(i) - 0.5 * g.dx, g.yn(j) - 0.5 * g.dy);
+            let sm = sample(scene, eos, &alpha0, g, n, g.xn(i) - 0.5 * g.dx, g.yn(j) - 0.5 * g.dy);
             let mass: f64 = sm.mass.iter().sum();
             let k = g.n(i, j);
             if mass > 0.0 {

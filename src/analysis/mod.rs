@@ -1,0 +1,9 @@
+//! Analysis tools that use the material models without the hydro solver.
+//!
+//! * [`hugoniot`]: principal Hugoniots of a material from its EOS, optionally porous
+//!   with the ε–α model (PHYSICS.md §3.8), and planar-impact states from them
+//!   (`mesoshock hugoniot`).
+
+pub mod hugoniot;
+
+pub use hugoniot::{Hugoniot, HugoniotArgs, HugoniotPoint, Impact};

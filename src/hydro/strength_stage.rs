@@ -1,0 +1,168 @@
+//! Stage `strength`: the deviatoric stress of every cell (PHYSICS.md §4), shared by
+//! the materials of a mixed cell as in iSALE. From the velocity gradient of u⁰ the
+//! stress takes a Jaumann hypoelastic trial step in plane strain (s_zz kept), and
+//! returns radially to the yield surface. The cell's shear modulus and yield
+//! strength are volume-fraction averages over its materials (fluids and void count
+//! as zero strength, so strength vanishes at free surfaces); damage and plastic
+//! strain grow with the material of the cell's largest strong fraction. The stress
+//! power s:ε̇ of the step goes to heat in `pdv_correct` (all of it, as in iSALE), and
+//! the nodal forces take −(P + q) I + s.
+
+use super::kernel::par_fill_n;
+use super::materials::{F_EPS, MaterialState};
+use crate::eos::EquationOfState;
+use crate::grid::Grid;
+use crate::strength::{self, Deviator, StrengthParams};
+
+/// Cell stress state (level 0) and scratch for the remap.
+pub struct StressState {
+    pub sxx: Vec<f64>,
+    pub syy: Vec<f64>,
+    pub sxy: Vec<f64>,
+    pub szz: Vec<f64>,
+    /// Damage D ∈ [0, 1].
+    pub damage: Vec<f64>,
+    /// Accumulated plastic strain (the strength module's equivalent measure).
+    pub plastic: Vec<f64>,
+    /// Cell shear modulus of the last update (Pa), for the time step.
+    pub shear: Vec<f64>,
+    /// Strength parameters per material (None: no strength).
+    pub params: Vec<Option<StrengthParams>>,
+    tmp: [Vec<f64>; 6],
+}
+
+impl StressState {
+    pub fn new(g: &Grid, params: Vec<Option<StrengthParams>>) -> Self {
+        let z = || vec![0.0; g.len()];
+        Self { sxx: z(), syy: z(), sxy: z(), szz: z(), damage: z(), plastic: z(), shear: z(), params, tmp: [z(), z(), z(), z(), z(), z()] }
+    }
+
+    /// The trial-and-return update over interior cells with the velocities `u`, `v`.
+    pub fn update(&mut self, g: &Grid, dt: f64, mats: &MaterialState, u: &[f64], v: &[f64]) {
+        let s = g.stride();
+        let params = &self.params;
+        let (sxx, syy, sxy, szz, dmg, pl) = (&self.sxx, &self.syy, &self.sxy, &self.szz, &self.damage, &self.plastic);
+        let [t0, t1, t2, t3, t4, t5] = &mut self.tmp;
+        let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
+        par_fill_n(g, [&mut *t0, &mut *t1, &mut *t2, &mut *t3, &mut *t4, &mut *t5], all.0, all.1, |k, _, _| {
+            let (ll, lr, ul, ur) = (k, k + 1, k + s, k + s + 1);
+            let dudx = 0.5 * ((u[lr] + u[ur]) - (u[ll] + u[ul])) / g.dx;
+            let dvdy = 0.5 * ((v[ul] + v[ur]) - (v[ll] + v[lr])) / g.dy;
+            let dudy = 0.5 * ((u[ul] + u[ur]) - (u[ll] + u[lr])) / g.dy;
+            let dvdx = 0.5 * ((v[lr] + v[ur]) - (v[ll] + v[ul])) / g.dx;
+            let rate = [dudx, dvdy, 0.5 * (dudy + dvdx)];
+            let spin = 0.5 * (dudy - dvdx);
+            // Volume-fraction averages over the materials with strength.
+            let (mut g_cell, mut y_cell, mut best) = (0.0, 0.0, (0.0, usize::MAX));
+            for (m, p) in params.iter().enumerate() {
+                let (Some(p), f) = (p, mats.vf0[m][k]) else { continue };
+                if f <= F_EPS {
+                    continue;
+                }
+                let rho = mats.rho0[m][k];
+                let alpha = mats.alpha0[m].get(k).copied().unwrap_or(1.0);
+                let bulk = rho * mats.c[m][k] * mats.c[m][k];
+                let t = mats.eos[m].temperature(alpha * rho, mats.e0[m][k]);
+                g_cell += f * strength::shear_modulus(bulk, p.poisson);
+                y_cell += f * strength::yield_strength(mats.p[m][k], dmg[k], t, p);
+                if f > best.0 {
+                    best = (f, m);
+                }
+            }
+            if best.1 == usize::MAX {
+                return [0.0, 0.0, 0.0, 0.0, dmg[k], pl[k]];
+            }
+            let s0 = Deviator { xx: sxx[k], yy: syy[k], xy: sxy[k], zz: szz[k] };
+            let trial = strength::trial_stress(s0, rate, spin, g_cell, dt);
+            let ret = strength::radial_return(trial, y_cell, g_cell);
+            let p_cell = mats.p[best.1][k];
+            let d_new = (dmg[k] + strength::damage_increment(ret.plastic_strain, p_cell, params[best.1].as_ref().expect("strong"))).clamp(0.0, 1.0);
+            let st = ret.stress;
+            [st.xx, st.yy, st.xy, st.zz, d_new, pl[k] + ret.plastic_strain]
+        });
+        std::mem::swap(&mut self.sxx, t0);
+        std::mem::swap(&mut self.syy, t1);
+        std::mem::swap(&mut self.sxy, t2);
+        std::mem::swap(&mut self.szz, t3);
+        std::mem::swap(&mut self.damage, t4);
+        std::mem::swap(&mut self.plastic, t5);
+        // Shear modulus for the time step.
+        let shear = &mut self.shear;
+        for j in 0..g.ny as isize {
+            for i in 0..g.nx as isize {
+                let k = g.c(i, j);
+                let mut gc = 0.0;
+                for (m, p) in self.params.iter().enumerate() {
+                    if let Some(p) = p {
+                        let f = mats.vf0[m][k];
+                        if f > F_EPS {
+                            gc += f * strength::shear_modulus(mats.rho0[m][k] * mats.c[m][k] * mats.c[m][k], p.poisson);
+                        }
+                    }
+                }
+                shear[k] = gc;
+            }
+        }
+    }
+
+    /// Stress power over the step, s : ε̇(ū) V Δt (J/m per cell), with ū the
+    /// time-centred velocity, the same that the corner forces work against.
+    pub fn work(&self, g: &Grid, dt: f64, u0: &[f64], v0: &[f64], u1: &[f64], v1: &[f64], out: &mut [f64]) {
+        let s = g.stride();
+        let vol = g.cell_volume();
+        let (sxx, syy, sxy) = (&self.sxx, &self.syy, &self.sxy);
+        super::kernel::par_fill(g, out, (0, g.nx as isize - 1), (0, g.ny as isize - 1), |k, _, _| {
+            let (ll, lr, ul, ur) = (k, k + 1, k + s, k + s + 1);
+            let u = |n: usize| 0.5 * (u0[n] + u1[n]);
+            let v = |n: usize| 0.5 * (v0[n] + v1[n]);
+            let dudx = 0.5 * ((u(lr) + u(ur)) - (u(ll) + u(ul))) / g.dx;
+            let dvdy = 0.5 * ((v(ul) + v(ur)) - (v(ll) + v(lr))) / g.dy;
+            let dudy = 0.5 * ((u(ul) + u(ur)) - (u(ll) + u(lr))) / g.dy;
+            let dvdx = 0.5 * ((v(lr) + v(ur)) - (v(ll) + v(ul))) / g.dx;
+            (sxx[k] * dudx + syy[k] * dvdy + sxy[k] * (dudy + dvdx)) * vol * dt
+        });
+    }
+
+    /// Remap of the cell stress, damage and plastic strain with the sweep's total
+    /// mass flux (donor values): specific quantities carried by mass.
+    pub fn advect(&mut self, g: &Grid, d: isize, mass_flux: &[f64], rho_post: &[f64], post: &[f64]) {
+        let du = d as usize;
+        let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
+        let [t0, t1, t2, t3, t4, _] = &mut self.tmp;
+        {
+            let q = [&self.sxx, &self.syy, &self.sxy, &self.damage, &self.plastic];
+            let donor = |f: usize| if mass_flux[f] > 0.0 { f - du } else { f };
+            par_fill_n(g, [&mut *t0, &mut *t1, &mut *t2, &mut *t3, &mut *t4], all.0, all.1, |k, _, _| {
+                let m_post = rho_post[k] * post[k];
+                let m_pre = m_post - (mass_flux[k] - mass_flux[k + du]);
+                let (din, dout) = (donor(k), donor(k + du));
+                let mut out = [0.0; 5];
+                if m_post <= 0.0 {
+                    return out;
+                }
+                for (n, a) in q.iter().enumerate() {
+                    out[n] = (a[k] * m_pre + mass_flux[k] * a[din] - mass_flux[k + du] * a[dout]) / m_post;
+                }
+                out[3] = out[3].clamp(0.0, 1.0);
+                out
+            });
+        }
+        std::mem::swap(&mut self.sxx, t0);
+        std::mem::swap(&mut self.syy, t1);
+        std::mem::swap(&mut self.sxy, t2);
+        std::mem::swap(&mut self.damage, t3);
+        std::mem::swap(&mut self.plastic, t4);
+        // Deviatoric: traceless after the remap.
+        for j in 0..g.ny as isize {
+            for i in 0..g.nx as isize {
+                let k = g.c(i, j);
+                self.szz[k] = -(self.sxx[k] + self.syy[k]);
+            }
+        }
+    }
+
+    /// Tension cut-off of material `m` in cell `k` from its strength (PHYSICS.md §4.6).
+    pub fn min_pressure(&self, m: usize, k: usize) -> Option<f64> {
+        self.params[m].as_ref().map(|p| strength::tension_cutoff(self.damage[k], p))
+    }
+}

@@ -1,0 +1,70 @@
+//! Melting and thermal softening (PHYSICS.md §4.3): the Simon melt curve and the
+//! Ohnaka (1995) softening factor that multiplies the yield strength.
+
+use super::StrengthParams;
+
+/// Melt temperature T_m(P) (K) from the Simon (1929) law
+///
+/// `T_m = T_m0 (P/a + 1)^(1/c)`
+///
+/// (PHYSICS.md §4.3; SALEc `SimonMelt0`), T_m0 = `melt_temperature` (K), a =
+/// `simon_a` (Pa), c = `simon_c`, P (Pa) positive in compression.
+///
+/// **P is clamped to ≥ 0**: the Simon law is a fit to melting data in compression
+/// and says nothing about tension; taken literally it lowers T_m in tension and has
+/// no real value at all for P ≤ −a (a fractional power of a non-positive number,
+/// NaN), which a single cell in a release wave can reach. With the clamp, material in
+/// tension melts at T_m0 (PHYSICS.md §4.3, §4.8 pitfall).
+///
+/// Evaluated as `T_m0 · exp(ln(1 + P/a)/c)` (`ln_1p`, accurate for P ≪ a).
+#[inline]
+pub fn melt_temperature(p: f64, params: &StrengthParams) -> f64 {
+    let x = p.max(0.0) / params.simon_a;
+    params.melt_temperature * (x.ln_1p() / params.simon_c).exp()
+}
+
+/// Ohnaka thermal-softening factor (dimensionless, in [0, 1]) at temperature `t` (K)
+/// and pressure `p` (Pa):
+///
+/// `f = tanh[ξ (T_m(P)/T − 1)]`, clamped to [0, 1]
+///
+/// (Ohnaka 1995; Collins et al. 2004; PHYSICS.md §4.3; SALEc `OhnakaSoft`), ξ =
+/// `softening_xi`, T_m from [`melt_temperature`] (P clamped ≥ 0). The factor is
+/// **exactly 0 for T ≥ T_m** (melt: no strength) and tends to 1 for T ≪ T_m.
+/// A non-positive temperature (unphysical; only from a broken thermal model) is
+/// treated as the cold limit, factor 1; a NaN temperature gives NaN.
+#[inline]
+pub fn softening_factor(t: f64, p: f64, params: &StrengthParams) -> f64 {
+    let tm = melt_temperature(p, params);
+    if t >= tm {
+        return 0.0;
+    }
+    if t <= 0.0 {
+        return 1.0;
+    }
+    (params.softening_xi * (tm / t - 1.0)).tanh().clamp(0.0, 1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zero_pressure_and_tension_use_tm0() {
+        let p = StrengthParams::chondrule();
+        assert_eq!(melt_temperature(0.0, &p), 1373.0);
+        assert_eq!(melt_temperature(-5e9, &p), 1373.0);
+        assert!(melt_temperature(1e9, &p) > 1373.0);
+    }
+
+    #[test]
+    fn factor_is_zero_at_and_above_melt() {
+        let p = StrengthParams::chondrule();
+        let tm = melt_temperature(2e9, &p);
+        assert_eq!(softening_factor(tm, 2e9, &p), 0.0);
+        assert_eq!(softening_factor(tm + 1.0, 2e9, &p), 0.0);
+        assert!(softening_factor(tm - 1.0, 2e9, &p) > 0.0);
+        assert_eq!(softening_factor(0.0, 0.0, &p), 1.0);
+        assert!(softening_factor(1.0, 0.0, &p) > 0.999_999);
+    }
+}
