@@ -216,7 +216,6 @@ fn cmd_check(a: SceneArgs) -> i32 {
     EXIT_OK
 }
 
-
 fn table_format(name: &str) -> Result<crate::eos::formats::TableFormat, String> {
     use crate::eos::formats::TableFormat;
     match name {

@@ -119,13 +119,8 @@ fn existing_output_is_not_overwritten_without_force() {
 fn terminated_run_keeps_a_readable_incomplete_file() {
     let dir = tempfile::tempdir().unwrap();
     let out_path = dir.path().join("long.h5");
-    let mut child = bin()
-        .arg("run")
-        .arg(sod())
-        .args(["--quiet", "--set", "grid.cells=[4000,4]", "--set", "output.interval=0.002", "-o"])
-        .arg(&out_path)
-        .spawn()
-        .unwrap();
+    let mut child =
+        bin().arg("run").arg(sod()).args(["--quiet", "--set", "grid.cells=[4000,4]", "--set", "output.interval=0.002", "-o"]).arg(&out_path).spawn().unwrap();
     std::thread::sleep(std::time::Duration::from_millis(1500));
     let _ = Command::new("kill").args(["-TERM", &child.id().to_string()]).status();
     let status = child.wait().unwrap();

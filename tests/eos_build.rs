@@ -41,9 +41,7 @@ fn parse_real(tok: &str) -> Option<f64> {
         return Some(v);
     }
     let b = t.as_bytes();
-    let pos = (1..b.len())
-        .rev()
-        .find(|&i| (b[i] == b'+' || b[i] == b'-') && (b[i - 1].is_ascii_digit() || b[i - 1] == b'.'))?;
+    let pos = (1..b.len()).rev().find(|&i| (b[i] == b'+' || b[i] == b'-') && (b[i - 1].is_ascii_digit() || b[i - 1] == b'.'))?;
     format!("{}E{}", &t[..pos], &t[pos..]).parse().ok()
 }
 
@@ -62,8 +60,7 @@ fn parse_antab(text: &str, name: &str) -> Antab {
     assert!(text.starts_with("#ANTAB"), "{name}: not an #ANTAB file");
     let body: String = text.lines().skip(3).collect::<Vec<_>>().join(" ");
     let toks: Vec<&str> = body.split_whitespace().collect();
-    let num =
-        |i: usize| parse_real(toks[i]).unwrap_or_else(|| panic!("{name}: token {i} `{}` is not a number", toks[i]));
+    let num = |i: usize| parse_real(toks[i]).unwrap_or_else(|| panic!("{name}: token {i} `{}` is not a number", toks[i]));
     let nt = num(0) as usize;
     let nd = num(1) as usize;
     let expected = 2 + 3 + nt + 3 * nt * nd + nd;
@@ -100,14 +97,7 @@ fn parse_hugoniot(text: &str, name: &str) -> Vec<AneosHugoniotRow> {
         let f: Vec<&str> = line.split_whitespace().collect();
         let vals: Vec<f64> = f.iter().take(9).filter_map(|t| parse_real(t)).collect();
         if vals.len() == 9 && f.len() >= 10 {
-            rows.push(AneosHugoniotRow {
-                rho: vals[0],
-                t: vals[1],
-                p: vals[2] * 1e9,
-                e: vals[4],
-                us: vals[6] * 1e3,
-                initial: line.contains("INITIAL"),
-            });
+            rows.push(AneosHugoniotRow { rho: vals[0], t: vals[1], p: vals[2] * 1e9, e: vals[4], us: vals[6] * 1e3, initial: line.contains("INITIAL") });
         } else if !rows.is_empty() {
             break; // end of the block
         }
@@ -199,10 +189,8 @@ fn generated_tables_are_thermodynamically_consistent() {
             for k in 1..nr - 1 {
                 let at = |jj: usize, kk: usize| jj * nr + kk;
                 let (rho, temp) = (t.rho[k], t.temp[j]);
-                let de_drho =
-                    d3([t.rho[k - 1], rho, t.rho[k + 1]], [t.e[at(j, k - 1)], t.e[at(j, k)], t.e[at(j, k + 1)]]);
-                let dp_dt =
-                    d3([t.temp[j - 1], temp, t.temp[j + 1]], [t.p[at(j - 1, k)], t.p[at(j, k)], t.p[at(j + 1, k)]]);
+                let de_drho = d3([t.rho[k - 1], rho, t.rho[k + 1]], [t.e[at(j, k - 1)], t.e[at(j, k)], t.e[at(j, k + 1)]]);
+                let dp_dt = d3([t.temp[j - 1], temp, t.temp[j + 1]], [t.p[at(j - 1, k)], t.p[at(j, k)], t.p[at(j + 1, k)]]);
                 let lhs = -rho * rho * de_drho; // (∂E/∂V)_T with V = 1/ρ
                 let rhs = temp * dp_dt - t.p[at(j, k)];
                 let scale = lhs.abs().max(rhs.abs()).max((temp * dp_dt).abs()).max(t.p[at(j, k)].abs());
@@ -257,22 +245,14 @@ fn generated_tables_are_thermodynamically_consistent() {
                 worst_model = worst_model.max((lhs - rhs).abs() / scale);
             }
         }
-        println!(
-            "{name}: Maxwell residual from the model itself (delta rho = 1e-6 rho) at all nodes: max {worst_model:.2e}"
-        );
+        println!("{name}: Maxwell residual from the model itself (delta rho = 1e-6 rho) at all nodes: max {worst_model:.2e}");
         assert!(worst_model < 1e-4, "{name}: model Maxwell residual {worst_model}");
 
         // E strictly increasing with T on every isochore; c_s > 0 and finite everywhere.
         for k in 0..nr {
             for j in 0..nt - 1 {
                 let (a, b) = (t.e[j * nr + k], t.e[(j + 1) * nr + k]);
-                assert!(
-                    b > a,
-                    "{name}: E not increasing at rho {}, T {} -> {}: {a} -> {b}",
-                    t.rho[k],
-                    t.temp[j],
-                    t.temp[j + 1]
-                );
+                assert!(b > a, "{name}: E not increasing at rho {}, T {} -> {}: {a} -> {b}", t.rho[k], t.temp[j], t.temp[j + 1]);
             }
         }
         assert!(t.cs.iter().all(|&c| c.is_finite() && c > 0.0), "{name}: non-positive sound speed");
@@ -290,10 +270,7 @@ fn generated_tables_are_thermodynamically_consistent() {
         // reader of an ANEOS-layout table would see.
         let ta = build_table(&p, &Grid::aneos());
         let pa = bilinear(&ta, &ta.p, p.rho0, p.t0);
-        println!(
-            "{name}: P(rho0, T0) = {:.3e} Pa at the node; bilinear on the plain ANEOS layout {:.3e} Pa",
-            t.p[i], pa
-        );
+        println!("{name}: P(rho0, T0) = {:.3e} Pa at the node; bilinear on the plain ANEOS layout {:.3e} Pa", t.p[i], pa);
 
         // Expanded states on the coldest isotherm: one tension minimum below rho0, P
         // rising monotonically from it towards 0 as rho -> 0 (values within 1 kPa of 0,
@@ -347,8 +324,7 @@ fn compare_with_aneos(name: &str, file: &str) -> Comparison {
             }
             let i = j * nd + k;
             let (pa, ea, ca) = (a.p[i], a.e[i], a.cs[i]);
-            let (po, eo, co) =
-                (bilinear(&t, &t.p, rho, temp), bilinear(&t, &t.e, rho, temp), bilinear(&t, &t.cs, rho, temp));
+            let (po, eo, co) = (bilinear(&t, &t.p, rho, temp), bilinear(&t, &t.e, rho, temp), bilinear(&t, &t.cs, rho, temp));
             // |P| < 0.1 GPa (near the zero crossing at rho0 and low T) is left out of the
             // relative P statistic: a few MPa of absolute difference there would dominate it.
             if pa.abs() >= 1e8 {
@@ -427,8 +403,7 @@ fn check_hugoniot(name: &str, file: &str, limit: f64) {
     assert!(first.initial && (first.rho - p.rho0).abs() < 1e-6 * p.rho0, "{file}: initial row {first:?}");
     let model = SolidModel::new(&p).unwrap();
     let (t, _) = timed_default_table(&p);
-    let (mut worst, mut worst_row, mut worst_table, mut worst_t, mut worst_us) =
-        (0.0f64, first, 0.0f64, 0.0f64, 0.0f64);
+    let (mut worst, mut worst_row, mut worst_table, mut worst_t, mut worst_us) = (0.0f64, first, 0.0f64, 0.0f64, 0.0f64);
     let mut n = 0;
     for r in rows.iter().filter(|r| !r.initial && r.p <= 40e9) {
         let h = model.hugoniot(r.rho).unwrap_or_else(|| panic!("{name}: no Hugoniot state at {}", r.rho));

@@ -118,9 +118,7 @@ fn maneos_antab_spot_values() {
 #[test]
 fn maneos_sesame_matches_antab() {
     // read_table pairs the STD file with the EXT file beside it
-    for (std, ext, antab) in
-        [(MANEOS_DUNITE_STD, MANEOS_DUNITE_EXT, MANEOS_DUNITE), (MANEOS_SERP_STD, MANEOS_SERP_EXT, MANEOS_SERP)]
-    {
+    for (std, ext, antab) in [(MANEOS_DUNITE_STD, MANEOS_DUNITE_EXT, MANEOS_DUNITE), (MANEOS_SERP_STD, MANEOS_SERP_EXT, MANEOS_SERP)] {
         let s = read_table(&data(std)).unwrap();
         assert!(s.description.iter().any(|l| l.contains("c_s and S from")), "{:?}", s.description);
         assert_eq!(sesame::read_sesame(&data(std), Some(&data(ext))).unwrap(), s);
@@ -251,9 +249,7 @@ fn lookups_reproduce_nodes() {
                 }
             }
         }
-        println!(
-            "{rel_path}: P, E, cs exact at all nodes; T(rho, E) exact at {checked_t} nodes ({skipped} on non-monotone isochore parts)"
-        );
+        println!("{rel_path}: P, E, cs exact at all nodes; T(rho, E) exact at {checked_t} nodes ({skipped} on non-monotone isochore parts)");
         assert_eq!(t.clamps().total(), 0);
     }
 }
@@ -407,11 +403,7 @@ fn trait_and_reference_state() {
     assert_eq!(m.clamps().total(), 0);
     // 10 GPa is below the cold pressure at 3600 kg/m^3 (about 11.9 GPa): clamped, counted
     let e = eos.energy_from_pressure(3600.0, 10e9);
-    println!(
-        "M-ANEOS dunite: rho 3600, P 1e10 (below the isochore) -> E {e:.6e}, T {} K, clamps {}",
-        eos.temperature(3600.0, e),
-        m.clamps()
-    );
+    println!("M-ANEOS dunite: rho 3600, P 1e10 (below the isochore) -> E {e:.6e}, T {} K, clamps {}", eos.temperature(3600.0, e), m.clamps());
     assert_eq!(m.clamps().e_low, 1);
     m.reset_clamps();
     println!("{}", m.info());
@@ -491,10 +483,7 @@ fn round_trip_sesame() {
     write_table(&i, &std3, TableFormat::Sesame).unwrap();
     let j = read_table(&std3).unwrap();
     let mut w = [0.0f64; 4];
-    for (n, (a, b, u)) in [(&i.rho, &j.rho, 1e-3), (&i.temp, &j.temp, 1.0), (&i.p, &j.p, 1e-9), (&i.e, &j.e, 1e-6)]
-        .into_iter()
-        .enumerate()
-    {
+    for (n, (a, b, u)) in [(&i.rho, &j.rho, 1e-3), (&i.temp, &j.temp, 1.0), (&i.p, &j.p, 1e-9), (&i.e, &j.e, 1e-6)].into_iter().enumerate() {
         for (x, y) in a.iter().zip(b.iter()) {
             assert!(rel(*x, *y) <= tol(*x, u), "{x} vs {y}");
             w[n] = w[n].max(rel(*x, *y));
@@ -578,11 +567,7 @@ fn broken_tables_are_rejected_with_position_and_reason() {
     t.replace_range(a.0..a.1, &tb);
     let p = write_broken(dir.path(), "swapped.aneos", &t);
     let pos = format!("line {}, column {}", b.2, b.3);
-    expect_err(
-        &p,
-        TableErrorKind::NonMonotone,
-        &["swapped.aneos", &pos, "array rho, index 6", "not strictly increasing"],
-    );
+    expect_err(&p, TableErrorKind::NonMonotone, &["swapped.aneos", &pos, "array rho, index 6", "not strictly increasing"]);
 
     // a NaN: P at node (iT=10, iRho=70)
     let tok = spans[5 + 60 + (10 * 120 + 70) * 3 + 1];
@@ -647,11 +632,7 @@ fn broken_tables_are_rejected_with_position_and_reason() {
     let ml: Vec<&str> = mtext.lines().collect();
     let p = write_broken(dir.path(), "cut.mstab", &ml[..ml.len() - 30].join("\n"));
     expect_err(&p, TableErrorKind::Truncated, &["cut.mstab", "truncated", "section `[cs]`"]);
-    let p = write_broken(
-        dir.path(),
-        "nan.mstab",
-        &mtext.replacen("\n[e]\n", "\n[e]\nNaN ", 1).replacen("\n[cs]", " \n[cs]", 1),
-    );
+    let p = write_broken(dir.path(), "nan.mstab", &mtext.replacen("\n[e]\n", "\n[e]\nNaN ", 1).replacen("\n[cs]", " \n[cs]", 1));
     expect_err(&p, TableErrorKind::Count, &["nan.mstab", "one too many"]);
     let mut d2 = d.clone();
     d2.e[5] = f64::NAN;
@@ -707,10 +688,9 @@ fn parse_aneos_hugoniot(path: &Path) -> Vec<AneosHug> {
 
 #[test]
 fn principal_hugoniot_matches_aneos_listing() {
-    for (antab, listing, rho0, max_p_err) in [
-        (MANEOS_DUNITE, "maneos-generated/dunite_.ANEOS.OUTPUT", 3320.0, 0.01),
-        (MANEOS_SERP, "maneos-generated/serpentine_.ANEOS.OUTPUT", 2500.0, 0.01),
-    ] {
+    for (antab, listing, rho0, max_p_err) in
+        [(MANEOS_DUNITE, "maneos-generated/dunite_.ANEOS.OUTPUT", 3320.0, 0.01), (MANEOS_SERP, "maneos-generated/serpentine_.ANEOS.OUTPUT", 2500.0, 0.01)]
+    {
         let aneos = parse_aneos_hugoniot(&data(listing));
         assert!(aneos.len() > 30, "{listing}: {} Hugoniot rows", aneos.len());
         assert_eq!((aneos[0].rho, aneos[0].t), (rho0, 298.0));
@@ -719,10 +699,7 @@ fn principal_hugoniot_matches_aneos_listing() {
         let ours = t.hugoniot(rho0, 298.0, &dens);
         let e0_aneos = aneos[0].e;
         let e0_ours = t.state_rt(rho0, 298.0).1;
-        println!(
-            "{antab} vs {listing}: initial E: table {e0_ours:.6e}, ANEOS {e0_aneos:.6e} J/kg; P0 table {:.4e} Pa",
-            t.state_rt(rho0, 298.0).0
-        );
+        println!("{antab} vs {listing}: initial E: table {e0_ours:.6e}, ANEOS {e0_aneos:.6e} J/kg; P0 table {:.4e} Pa", t.state_rt(rho0, 298.0).0);
         println!(
             "  {:>8} {:>9} {:>9} {:>8} {:>8} {:>8} {:>8} {:>7} {:>7} {:>7}",
             "rho", "P_aneos", "P_table", "dP %", "T_aneos", "T_table", "dT %", "dUs %", "dup %", "dE %"
@@ -758,12 +735,7 @@ fn principal_hugoniot_matches_aneos_listing() {
                 n_cmp += 1;
             }
         }
-        println!(
-            "  {antab}: 5-300 GPa, {n_cmp} points: max |dP| {:.2} %, |dT| {:.2} %, |dUs| {:.2} %",
-            100.0 * worst_p,
-            100.0 * worst_t,
-            100.0 * worst_us
-        );
+        println!("  {antab}: 5-300 GPa, {n_cmp} points: max |dP| {:.2} %, |dT| {:.2} %, |dUs| {:.2} %", 100.0 * worst_p, 100.0 * worst_t, 100.0 * worst_us);
         assert!(n_cmp > 20);
         assert!(worst_p < max_p_err, "{antab}: Hugoniot pressure off by {:.2} %", 100.0 * worst_p);
         assert!(worst_t < 0.02 && worst_us < 0.01, "{antab}: T {worst_t}, Us {worst_us}");

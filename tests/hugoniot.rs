@@ -104,11 +104,7 @@ fn check_jump_conditions(h: &Hugoniot, p: &HugoniotPoint) {
     assert!((mass - p.density * (p.us - p.up)).abs() <= 1e-8 * mass, "mass");
     // momentum
     let mom = ini.density * p.us * p.up;
-    assert!(
-        ((p.pressure - ini.pressure) - mom).abs() <= 1e-8 * mom,
-        "momentum: {} vs {mom}",
-        p.pressure - ini.pressure
-    );
+    assert!(((p.pressure - ini.pressure) - mom).abs() <= 1e-8 * mom, "momentum: {} vs {mom}", p.pressure - ini.pressure);
     // energy
     let de = 0.5 * (p.pressure + ini.pressure) * (v00 - v);
     assert!(((p.energy - ini.energy) - de).abs() <= 1e-8 * de, "energy: {} vs {de}", p.energy - ini.energy);
@@ -170,12 +166,7 @@ fn porous_hugoniot_is_much_hotter_than_the_solid_one_at_equal_pressure() {
             let s = solid.at_up(0.5 * (lo + hi)).unwrap();
             assert!((s.pressure - p.pressure).abs() < 1e-6 * p.pressure);
             let t0 = h.initial().temperature;
-            println!(
-                "phi0 {phi0}, P {:.3} GPa: porous T {:.1} K, solid T {:.1} K",
-                p.pressure * 1e-9,
-                p.temperature,
-                s.temperature
-            );
+            println!("phi0 {phi0}, P {:.3} GPa: porous T {:.1} K, solid T {:.1} K", p.pressure * 1e-9, p.temperature, s.temperature);
             assert!(
                 p.temperature - t0 > 20.0 * (s.temperature - t0) && p.temperature > t0 + 100.0,
                 "φ0 {phi0}, P {:.3} GPa: porous T {:.0} K vs solid {:.0} K",
@@ -283,18 +274,13 @@ fn bad_options_give_errors_naming_them() {
 #[test]
 fn reference_impact_table() {
     println!("dunite table, kappa 0.98, eps_e -1e-5, chi 1: target state of impacts");
-    println!(
-        "{:>5} {:>6} {:>6} {:>8} {:>9} {:>9} {:>10} {:>9} {:>8}",
-        "phi0", "alpha_x", "flyer", "v m/s", "up m/s", "Us m/s", "P GPa", "alpha", "T K"
-    );
+    println!("{:>5} {:>6} {:>6} {:>8} {:>9} {:>9} {:>10} {:>9} {:>8}", "phi0", "alpha_x", "flyer", "v m/s", "up m/s", "Us m/s", "P GPa", "alpha", "T K");
     for phi0 in [0.5, 0.7] {
         for alpha_x in [1.0, 1.06] {
             let h = porous_dunite(phi0, alpha_x);
             let solid = h.solid();
             for v in [750.0, 1000.0, 1500.0, 2000.0, 3000.0] {
-                for (name, imp) in
-                    [("same", h.symmetric_impact(v).unwrap()), ("dense", h.impact_by(&solid, v).unwrap())]
-                {
+                for (name, imp) in [("same", h.symmetric_impact(v).unwrap()), ("dense", h.impact_by(&solid, v).unwrap())] {
                     let p = imp.target;
                     check_jump_conditions(&h, &p);
                     println!(

@@ -5,8 +5,8 @@
 mod riemann;
 
 use mesoshock::config::parse_scene;
-use mesoshock::hydro::Solver;
 use mesoshock::eos::EquationOfState;
+use mesoshock::hydro::Solver;
 use mesoshock::setup;
 
 fn solver(text: &str, overrides: &[&str]) -> Solver {
@@ -71,7 +71,11 @@ state = { material = "heavy", density = 4.0, pressure = 1.0, velocity = [1.0, 1.
 fn disk_keeps_its_volume_and_shape() {
     let (dv_plic, wrong_plic) = disk_advection("plic");
     let (dv_donor, wrong_donor) = disk_advection("donor_cell");
-    eprintln!("disk advection, 20 cells per radius, 21 R: PLIC volume error {dv_plic:.1e}, misplaced area {:.2} %; donor cell {dv_donor:.1e}, {:.2} %", 100.0 * wrong_plic, 100.0 * wrong_donor);
+    eprintln!(
+        "disk advection, 20 cells per radius, 21 R: PLIC volume error {dv_plic:.1e}, misplaced area {:.2} %; donor cell {dv_donor:.1e}, {:.2} %",
+        100.0 * wrong_plic,
+        100.0 * wrong_donor
+    );
     assert!(dv_plic.abs() < 1e-12, "PLIC volume error {dv_plic}");
     assert!(dv_donor.abs() < 1e-9, "donor-cell volume error {dv_donor}");
     assert!(wrong_plic < 0.05, "PLIC misplaced area {wrong_plic}");
@@ -256,7 +260,11 @@ state = {{ material = "aluminium", density = 2703.0, pressure = 0.0, velocity = 
     }
     let xcm = mx / m;
     let v = t1.momentum_x / t1.mass;
-    eprintln!("plate in void: mass drift {:.1e}, speed {v:.4} m/s (500), centre of mass at {xcm:.6} m (exact {:.6})", (t1.mass - t0.mass) / t0.mass, 0.002 + 500.0 * 4e-6);
+    eprintln!(
+        "plate in void: mass drift {:.1e}, speed {v:.4} m/s (500), centre of mass at {xcm:.6} m (exact {:.6})",
+        (t1.mass - t0.mass) / t0.mass,
+        0.002 + 500.0 * 4e-6
+    );
     assert!(((t1.mass - t0.mass) / t0.mass).abs() < 1e-12);
     assert!((v - 500.0).abs() < 1e-6 * 500.0);
     assert!((xcm - 0.004).abs() < 0.5 * g.dx);
@@ -412,7 +420,10 @@ state = {{ material = "aluminium", density = 2703.0, pressure = 0.0 }}
     }
     let (vs, vw) = (interior_void(&strong), interior_void(&weak));
     let events = weak.materials.as_ref().unwrap().void_insertions;
-    eprintln!("spall: void inside the target {vs:.3} cells without a limit, {vw:.3} cells with min_pressure −1 GPa ({events} failures); lowest pressure after failure {:.3} GPa", p_min / 1e9);
+    eprintln!(
+        "spall: void inside the target {vs:.3} cells without a limit, {vw:.3} cells with min_pressure −1 GPa ({events} failures); lowest pressure after failure {:.3} GPa",
+        p_min / 1e9
+    );
     assert!(vs < 0.05, "no limit: the target stays whole");
     assert!(vw > 1.0 && events > 0, "with the limit, a spall gap opens");
 }

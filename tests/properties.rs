@@ -82,7 +82,9 @@ fn one_and_two_threads_give_identical_bits() {
     let b = run(&box_scene(40, 30, false), 2);
     assert_eq!(a.state.cycle, b.state.cycle);
     assert_eq!(a.state.time.to_bits(), b.state.time.to_bits());
-    for (x, y) in [(&a.state.density0, &b.state.density0), (&a.state.energy0, &b.state.energy0), (&a.state.xvel0, &b.state.xvel0), (&a.state.yvel0, &b.state.yvel0)] {
+    for (x, y) in
+        [(&a.state.density0, &b.state.density0), (&a.state.energy0, &b.state.energy0), (&a.state.xvel0, &b.state.xvel0), (&a.state.yvel0, &b.state.yvel0)]
+    {
         assert!(x.iter().zip(y.iter()).all(|(p, q)| p.to_bits() == q.to_bits()));
     }
     let (ta, tb) = (a.totals(), b.totals());

@@ -13,33 +13,15 @@ use riemann::{GasState, RiemannSolution, cell_averaged_density, specific_interna
 const TIGHT: f64 = 1e-10;
 
 fn ideal(rho: f64, u: f64, p: f64) -> GasState {
-    GasState {
-        rho,
-        u,
-        p,
-        gamma: 1.4,
-        p_inf: 0.0,
-    }
+    GasState { rho, u, p, gamma: 1.4, p_inf: 0.0 }
 }
 
 fn water() -> GasState {
-    GasState {
-        rho: 1000.0,
-        u: 0.0,
-        p: 1e9,
-        gamma: 4.4,
-        p_inf: 6e8,
-    }
+    GasState { rho: 1000.0, u: 0.0, p: 1e9, gamma: 4.4, p_inf: 6e8 }
 }
 
 fn air() -> GasState {
-    GasState {
-        rho: 50.0,
-        u: 0.0,
-        p: 1e5,
-        gamma: 1.4,
-        p_inf: 0.0,
-    }
+    GasState { rho: 50.0, u: 0.0, p: 1e5, gamma: 1.4, p_inf: 0.0 }
 }
 
 fn rel(a: f64, b: f64, scale: f64) -> f64 {
@@ -48,10 +30,7 @@ fn rel(a: f64, b: f64, scale: f64) -> f64 {
 
 fn assert_rel(what: &str, a: f64, b: f64, scale: f64, tol: f64) {
     let r = rel(a, b, scale);
-    assert!(
-        r <= tol,
-        "{what}: {a:.17e} vs {b:.17e}, relative difference {r:.3e} > {tol:.1e}"
-    );
+    assert!(r <= tol, "{what}: {a:.17e} vs {b:.17e}, relative difference {r:.3e} > {tol:.1e}");
 }
 
 /// Rankine-Hugoniot conditions across a shock of speed `s` separating the
@@ -119,11 +98,7 @@ fn check_wave_structure(sol: &RiemannSolution) -> f64 {
         assert!(ps <= l.p, "left rarefaction must expand");
         worst = worst.max(rarefaction_residual(&l, sol.rho_star_left, us, ps, -1.0));
         let (head, tail) = (sol.left_head, sol.left_tail);
-        worst = worst.max(rel(
-            head,
-            l.u - l.sound_speed(),
-            l.u.abs() + l.sound_speed(),
-        ));
+        worst = worst.max(rel(head, l.u - l.sound_speed(), l.u.abs() + l.sound_speed()));
         let c_star = (l.gamma * (ps + l.p_inf) / sol.rho_star_left).sqrt();
         worst = worst.max(rel(tail, us - c_star, us.abs() + l.sound_speed()));
         assert!(head <= tail && tail <= us);
@@ -148,11 +123,7 @@ fn check_wave_structure(sol: &RiemannSolution) -> f64 {
         assert!(ps <= r.p, "right rarefaction must expand");
         worst = worst.max(rarefaction_residual(&r, sol.rho_star_right, us, ps, 1.0));
         let (head, tail) = (sol.right_head, sol.right_tail);
-        worst = worst.max(rel(
-            head,
-            r.u + r.sound_speed(),
-            r.u.abs() + r.sound_speed(),
-        ));
+        worst = worst.max(rel(head, r.u + r.sound_speed(), r.u.abs() + r.sound_speed()));
         let c_star = (r.gamma * (ps + r.p_inf) / sol.rho_star_right).sqrt();
         worst = worst.max(rel(tail, us + c_star, us.abs() + r.sound_speed()));
         assert!(us <= tail && tail <= head);
@@ -173,11 +144,7 @@ fn check_wave_structure(sol: &RiemannSolution) -> f64 {
     assert!(a.left_material && !b.left_material);
     let pscale = ps.abs() + l.p_inf.min(r.p_inf) + f64::MIN_POSITIVE;
     worst = worst.max(rel(a.p, b.p, pscale));
-    worst = worst.max(rel(
-        a.u,
-        b.u,
-        us.abs() + l.sound_speed().min(r.sound_speed()),
-    ));
+    worst = worst.max(rel(a.u, b.u, us.abs() + l.sound_speed().min(r.sound_speed())));
     assert_eq!(a.rho, sol.rho_star_left);
     assert_eq!(b.rho, sol.rho_star_right);
     // Far field is untouched, energy matches each side's EOS.
@@ -186,20 +153,8 @@ fn check_wave_structure(sol: &RiemannSolution) -> f64 {
     let far_r = sol.sample(sr + 1.0 + sr.abs());
     assert!(far_l.rho == l.rho && far_l.u == l.u && far_l.p == l.p && far_l.left_material);
     assert!(far_r.rho == r.rho && far_r.u == r.u && far_r.p == r.p && !far_r.left_material);
-    assert_rel(
-        "far-left e",
-        far_l.e,
-        l.internal_energy(),
-        l.internal_energy(),
-        1e-15,
-    );
-    assert_rel(
-        "far-right e",
-        far_r.e,
-        r.internal_energy(),
-        r.internal_energy(),
-        1e-15,
-    );
+    assert_rel("far-left e", far_l.e, l.internal_energy(), l.internal_energy(), 1e-15);
+    assert_rel("far-right e", far_r.e, r.internal_energy(), r.internal_energy(), 1e-15);
     worst
 }
 
@@ -313,57 +268,29 @@ fn toro_table_4_2_star_states() {
             sol.u_star,
             sol.rho_star_left,
             sol.rho_star_right,
-            if sol.left_is_shock {
-                "shock"
-            } else {
-                "rarefaction"
-            },
-            if sol.right_is_shock {
-                "shock"
-            } else {
-                "rarefaction"
-            },
+            if sol.left_is_shock { "shock" } else { "rarefaction" },
+            if sol.right_is_shock { "shock" } else { "rarefaction" },
             sol.iterations
         );
         let check = |what: &str, got: f64, (want, tol): (f64, f64)| {
-            assert!(
-                (got - want).abs() <= tol,
-                "{}: {what} = {got:.8} but Toro Table 4.2 gives {want} (tolerance {tol})",
-                c.name
-            );
+            assert!((got - want).abs() <= tol, "{}: {what} = {got:.8} but Toro Table 4.2 gives {want} (tolerance {tol})", c.name);
         };
         check("p*", sol.p_star, c.p_star);
         check("u*", sol.u_star, c.u_star);
         check("rho*L", sol.rho_star_left, c.rho_star_left);
         check("rho*R", sol.rho_star_right, c.rho_star_right);
-        assert_eq!(
-            sol.left_is_shock, c.left_shock,
-            "{}: left wave type",
-            c.name
-        );
-        assert_eq!(
-            sol.right_is_shock, c.right_shock,
-            "{}: right wave type",
-            c.name
-        );
+        assert_eq!(sol.left_is_shock, c.left_shock, "{}: left wave type", c.name);
+        assert_eq!(sol.right_is_shock, c.right_shock, "{}: right wave type", c.name);
 
         // Independent cross-checks: jump conditions and isentropes to 1e-10,
         // and an independent bisection root of the pressure function.
         let worst = check_wave_structure(&sol);
         let p_bis = bisection_p_star(c.left, c.right);
         let r_bis = rel(sol.p_star, p_bis, sol.p_star);
-        println!(
-            "{:<32} max RH/isentrope residual = {worst:.2e}, |p*-p*_bisection|/p* = {r_bis:.2e}",
-            ""
-        );
+        println!("{:<32} max RH/isentrope residual = {worst:.2e}, |p*-p*_bisection|/p* = {r_bis:.2e}", "");
         assert!(worst <= TIGHT, "{}: wave residual {worst:e}", c.name);
         assert!(r_bis <= 1e-12, "{}: Newton vs bisection {r_bis:e}", c.name);
-        assert!(
-            sol.iterations <= 20,
-            "{}: {} iterations",
-            c.name,
-            sol.iterations
-        );
+        assert!(sol.iterations <= 20, "{}: {} iterations", c.name, sol.iterations);
     }
 }
 
@@ -422,10 +349,7 @@ fn water_air_stiffened_gas_tube() {
     let (l, r) = (water(), air());
     let sol = RiemannSolution::solve(l, r).expect("water-air");
     let (sl, sr) = sol.shock_or_head_speeds();
-    println!(
-        "water-air: p* = {:.10e} Pa, u* = {:.10e} m/s, rho*L = {:.10e}, rho*R = {:.10e}",
-        sol.p_star, sol.u_star, sol.rho_star_left, sol.rho_star_right
-    );
+    println!("water-air: p* = {:.10e} Pa, u* = {:.10e} m/s, rho*L = {:.10e}, rho*R = {:.10e}", sol.p_star, sol.u_star, sol.rho_star_left, sol.rho_star_right);
     println!(
         "water-air: rarefaction head {sl:.6} m/s, tail {:.6} m/s, contact {:.6} m/s, air shock {sr:.6} m/s, iters {}",
         sol.left_tail, sol.u_star, sol.iterations
@@ -443,13 +367,7 @@ fn water_air_stiffened_gas_tube() {
 
     // Explicit stiffened isentrope (p + p_inf)/rho^gamma on the water side and RH on the air side.
     let ent = |p: f64, rho: f64| (p + 6e8) / rho.powf(4.4);
-    assert_rel(
-        "water isentrope",
-        ent(sol.p_star, sol.rho_star_left),
-        ent(l.p, l.rho),
-        ent(l.p, l.rho),
-        TIGHT,
-    );
+    assert_rel("water isentrope", ent(sol.p_star, sol.rho_star_left), ent(l.p, l.rho), ent(l.p, l.rho), TIGHT);
     let s = sol.right_shock_speed().unwrap();
     assert!(rankine_hugoniot_residual(&r, sol.rho_star_right, sol.u_star, sol.p_star, s) <= TIGHT);
     // Air density jump bounded by the strong-shock limit (gamma+1)/(gamma-1) = 6.
@@ -457,20 +375,8 @@ fn water_air_stiffened_gas_tube() {
     // Energies are per material: stiffened in water, ideal in air.
     let a = sol.sample(sol.u_star - 1.0);
     let b = sol.sample(sol.u_star + 1.0);
-    assert_rel(
-        "water e*",
-        a.e,
-        (sol.p_star + 4.4 * 6e8) / (3.4 * sol.rho_star_left),
-        a.e,
-        1e-14,
-    );
-    assert_rel(
-        "air e*",
-        b.e,
-        sol.p_star / (0.4 * sol.rho_star_right),
-        b.e,
-        1e-14,
-    );
+    assert_rel("water e*", a.e, (sol.p_star + 4.4 * 6e8) / (3.4 * sol.rho_star_left), a.e, 1e-14);
+    assert_rel("air e*", b.e, sol.p_star / (0.4 * sol.rho_star_right), b.e, 1e-14);
 
     // Mirror image (air left, water right, velocities negated) gives the same p*, -u*.
     let m = RiemannSolution::solve(r, l).unwrap();
@@ -481,33 +387,16 @@ fn water_air_stiffened_gas_tube() {
 }
 
 /// Integral over [a, b] of a sampled quantity, split at the wave positions.
-fn integrate(
-    sol: &RiemannSolution,
-    x0: f64,
-    t: f64,
-    a: f64,
-    b: f64,
-    n: usize,
-    q: impl Fn(&riemann::Sample, &GasState) -> f64,
-) -> f64 {
+fn integrate(sol: &RiemannSolution, x0: f64, t: f64, a: f64, b: f64, n: usize, q: impl Fn(&riemann::Sample, &GasState) -> f64) -> f64 {
     let mut pts = vec![a];
-    pts.extend(
-        sol.breakpoint_speeds()
-            .iter()
-            .map(|s| x0 + s * t)
-            .filter(|&x| x > a && x < b),
-    );
+    pts.extend(sol.breakpoint_speeds().iter().map(|s| x0 + s * t).filter(|&x| x > a && x < b));
     pts.push(b);
     let mut total = 0.0;
     for w in pts.windows(2) {
         let h = (w[1] - w[0]) / n as f64;
         for k in 0..n {
             let s = sol.sample_at(w[0] + (k as f64 + 0.5) * h, x0, t);
-            let eos = if s.left_material {
-                &sol.left
-            } else {
-                &sol.right
-            };
+            let eos = if s.left_material { &sol.left } else { &sol.right };
             total += q(&s, eos) * h;
         }
     }
@@ -516,10 +405,7 @@ fn integrate(
 
 #[test]
 fn conservation_of_sampled_profiles() {
-    let mut cases: Vec<(&str, GasState, GasState)> = toro_cases()
-        .into_iter()
-        .map(|c| (c.name, c.left, c.right))
-        .collect();
+    let mut cases: Vec<(&str, GasState, GasState)> = toro_cases().into_iter().map(|c| (c.name, c.left, c.right)).collect();
     cases.push(("water-air", water(), air()));
     cases.push(("air-water (mirror)", air(), water()));
     for (name, l, r) in cases {
@@ -541,32 +427,20 @@ fn conservation_of_sampled_profiles() {
         // splitting at the waves) converges to the same integral.
         let nfine = 400_000;
         let h = (b - a) / nfine as f64;
-        let naive: f64 = (0..nfine)
-            .map(|k| sol.sample_at(a + (k as f64 + 0.5) * h, x0, t).rho)
-            .sum::<f64>()
-            * h;
+        let naive: f64 = (0..nfine).map(|k| sol.sample_at(a + (k as f64 + 0.5) * h, x0, t).rho).sum::<f64>() * h;
         let err_naive = rel(naive, expected, expected);
 
         // Momentum and total energy with their boundary fluxes.
         let mom = integrate(&sol, x0, t, a, b, 20_000, |s, _| s.rho * s.u);
-        let mom_exp = (l.rho * l.u) * (x0 - a)
-            + (r.rho * r.u) * (b - x0)
-            + t * ((l.rho * l.u * l.u + l.p) - (r.rho * r.u * r.u + r.p));
+        let mom_exp = (l.rho * l.u) * (x0 - a) + (r.rho * r.u) * (b - x0) + t * ((l.rho * l.u * l.u + l.p) - (r.rho * r.u * r.u + r.p));
         let en_density = |g: &GasState| g.rho * (g.internal_energy() + 0.5 * g.u * g.u);
-        let en = integrate(&sol, x0, t, a, b, 20_000, |s, _| {
-            s.rho * (s.e + 0.5 * s.u * s.u)
-        });
-        let en_exp = en_density(&l) * (x0 - a)
-            + en_density(&r) * (b - x0)
-            + t * (l.u * (en_density(&l) + l.p) - r.u * (en_density(&r) + r.p));
-        let mom_scale = (l.rho * l.u).abs().max((r.rho * r.u).abs())
-            + t * (l.p.abs() + r.p.abs())
-            + (l.rho + r.rho) * (l.sound_speed() + r.sound_speed()) * 1e-3;
+        let en = integrate(&sol, x0, t, a, b, 20_000, |s, _| s.rho * (s.e + 0.5 * s.u * s.u));
+        let en_exp = en_density(&l) * (x0 - a) + en_density(&r) * (b - x0) + t * (l.u * (en_density(&l) + l.p) - r.u * (en_density(&r) + r.p));
+        let mom_scale =
+            (l.rho * l.u).abs().max((r.rho * r.u).abs()) + t * (l.p.abs() + r.p.abs()) + (l.rho + r.rho) * (l.sound_speed() + r.sound_speed()) * 1e-3;
         let err_mom = (mom - mom_exp).abs() / mom_scale;
         let err_en = rel(en, en_exp, en_exp);
-        println!(
-            "{name:<32} t={t:.4e}: mass rel err {err_mass:.2e} (naive unsplit sampling {err_naive:.2e}), momentum {err_mom:.2e}, energy {err_en:.2e}"
-        );
+        println!("{name:<32} t={t:.4e}: mass rel err {err_mass:.2e} (naive unsplit sampling {err_naive:.2e}), momentum {err_mom:.2e}, energy {err_en:.2e}");
         assert!(err_mass <= 1e-6, "{name}: mass error {err_mass:e}");
         assert!(err_naive <= 1e-4, "{name}: naive mass error {err_naive:e}");
         assert!(err_mom <= 1e-6, "{name}: momentum error {err_mom:e}");
@@ -593,13 +467,7 @@ fn cell_averages_are_exact_on_piecewise_constant_parts() {
     // Cell averages converge to point values in the fan as dx -> 0.
     let xf = 0.35;
     let fine = cell_averaged_density(&sol, x0, t, &[xf - 5e-7], 1e-6);
-    assert_rel(
-        "fan cell",
-        fine[0],
-        sol.sample_at(xf, x0, t).rho,
-        1.0,
-        1e-10,
-    );
+    assert_rel("fan cell", fine[0], sol.sample_at(xf, x0, t).rho, 1.0, 1e-10);
 }
 
 #[test]
@@ -610,20 +478,8 @@ fn degenerate_and_vacuum_cases() {
     assert_rel("trivial p*", sol.p_star, 2.1, 2.1, 1e-13);
     assert_rel("trivial u*", sol.u_star, 0.7, 1.0, 1e-13);
     // Stationary contact between different densities (and different materials).
-    let l = GasState {
-        rho: 1000.0,
-        u: 3.0,
-        p: 2e5,
-        gamma: 4.4,
-        p_inf: 6e8,
-    };
-    let r = GasState {
-        rho: 1.2,
-        u: 3.0,
-        p: 2e5,
-        gamma: 1.4,
-        p_inf: 0.0,
-    };
+    let l = GasState { rho: 1000.0, u: 3.0, p: 2e5, gamma: 4.4, p_inf: 6e8 };
+    let r = GasState { rho: 1.2, u: 3.0, p: 2e5, gamma: 1.4, p_inf: 0.0 };
     let sol = RiemannSolution::solve(l, r).unwrap();
     assert_rel("contact p*", sol.p_star, 2e5, 2e5, 1e-12);
     assert_rel("contact u*", sol.u_star, 3.0, 3.0, 1e-12);
@@ -636,50 +492,21 @@ fn degenerate_and_vacuum_cases() {
     assert!(RiemannSolution::solve(ideal(1.0, -5.9, 1.0), ideal(1.0, 5.9, 1.0)).is_ok());
     // Invalid input.
     assert!(RiemannSolution::solve(ideal(-1.0, 0.0, 1.0), ideal(1.0, 0.0, 1.0)).is_err());
-    assert!(
-        RiemannSolution::solve(
-            ideal(1.0, 0.0, 1.0),
-            GasState {
-                gamma: 1.0,
-                ..ideal(1.0, 0.0, 1.0)
-            }
-        )
-        .is_err()
-    );
+    assert!(RiemannSolution::solve(ideal(1.0, 0.0, 1.0), GasState { gamma: 1.0, ..ideal(1.0, 0.0, 1.0) }).is_err());
     // Strong shock collision in water (stiffened gas, both waves shocks).
-    let wl = GasState {
-        u: 500.0,
-        ..water()
-    };
-    let wr = GasState {
-        u: -500.0,
-        ..water()
-    };
+    let wl = GasState { u: 500.0, ..water() };
+    let wr = GasState { u: -500.0, ..water() };
     let sol = RiemannSolution::solve(wl, wr).unwrap();
     assert!(sol.left_is_shock && sol.right_is_shock && sol.u_star.abs() < 1e-9);
     let worst = check_wave_structure(&sol);
-    println!(
-        "water-water collision: p* = {:.6e}, residual {worst:.2e}",
-        sol.p_star
-    );
+    println!("water-water collision: p* = {:.6e}, residual {worst:.2e}", sol.p_star);
     assert!(worst <= TIGHT);
     // Strong expansion of water into tension (p* < 0 allowed while p + p_inf > 0).
-    let wl = GasState {
-        u: -300.0,
-        p: 1e5,
-        ..water()
-    };
-    let wr = GasState {
-        u: 300.0,
-        p: 1e5,
-        ..water()
-    };
+    let wl = GasState { u: -300.0, p: 1e5, ..water() };
+    let wr = GasState { u: 300.0, p: 1e5, ..water() };
     let sol = RiemannSolution::solve(wl, wr).unwrap();
     assert!(sol.p_star < 0.0 && sol.p_star + 6e8 > 0.0);
     let worst = check_wave_structure(&sol);
-    println!(
-        "water tension: p* = {:.6e}, residual {worst:.2e}",
-        sol.p_star
-    );
+    println!("water tension: p* = {:.6e}, residual {worst:.2e}", sol.p_star);
     assert!(worst <= TIGHT);
 }

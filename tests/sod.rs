@@ -36,11 +36,8 @@ state = {{ material = "gas", density = 1.0, pressure = 1.0 }}
 }
 
 fn exact() -> RiemannSolution {
-    RiemannSolution::solve(
-        GasState { rho: 1.0, u: 0.0, p: 1.0, gamma: 1.4, p_inf: 0.0 },
-        GasState { rho: 0.125, u: 0.0, p: 0.1, gamma: 1.4, p_inf: 0.0 },
-    )
-    .unwrap()
+    RiemannSolution::solve(GasState { rho: 1.0, u: 0.0, p: 1.0, gamma: 1.4, p_inf: 0.0 }, GasState { rho: 0.125, u: 0.0, p: 0.1, gamma: 1.4, p_inf: 0.0 })
+        .unwrap()
 }
 
 /// Position where `profile` (x, ρ) crosses `level`, scanning from the right.

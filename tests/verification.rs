@@ -163,11 +163,7 @@ pressure = 1.0
     let pm = plateau.iter().map(|r| r.1).sum::<f64>() / plateau.len() as f64;
     let rm = plateau.iter().map(|r| r.2).sum::<f64>() / plateau.len() as f64;
     let half = 0.5 * (1.0 + p1);
-    let xs = row
-        .windows(2)
-        .find(|w| w[0].1 >= half && w[1].1 < half)
-        .map(|w| w[0].0 + (half - w[0].1) / (w[1].1 - w[0].1) * (w[1].0 - w[0].0))
-        .unwrap();
+    let xs = row.windows(2).find(|w| w[0].1 >= half && w[1].1 < half).map(|w| w[0].0 + (half - w[0].1) / (w[1].1 - w[0].1) * (w[1].0 - w[0].0)).unwrap();
     eprintln!("piston: P1 = {pm:.4} (exact {p1:.4}), ρ1 = {rm:.4} (exact {rho1:.4}), shock at {xs:.4} (exact {us:.4})");
     assert!((pm - p1).abs() < 0.01 * p1 && (rm - rho1).abs() < 0.01 * rho1);
     assert!((xs - us).abs() < 2.0 * g.dx);

@@ -152,14 +152,7 @@ impl Hugoniot {
             return Err(format!("the EOS has no finite state at its reference density {rho_s0} kg/m^3"));
         }
         let alpha0 = model.map_or(1.0, |m| m.alpha0);
-        let initial = InitialState {
-            solid_density: rho_s0,
-            density: rho_s0 / alpha0,
-            distension: alpha0,
-            energy: e0,
-            pressure: ps0 / alpha0,
-            temperature: t0,
-        };
+        let initial = InitialState { solid_density: rho_s0, density: rho_s0 / alpha0, distension: alpha0, energy: e0, pressure: ps0 / alpha0, temperature: t0 };
         let mut h = Self { eos, model, initial, rho_s_max, v_min: 0.0 };
         // smallest bulk volume with ρ_s = α(V)/V ≤ ρ_s,max (fixed point, increasing)
         let mut v = 1.0 / rho_s_max;
@@ -172,9 +165,7 @@ impl Hugoniot {
         }
         h.v_min = v;
         if h.v_min.is_nan() || h.v_min >= 1.0 / h.initial.density {
-            return Err(format!(
-                "the EOS's density range (up to {rho_s_max} kg/m^3) does not extend above the initial state"
-            ));
+            return Err(format!("the EOS's density range (up to {rho_s_max} kg/m^3) does not extend above the initial state"));
         }
         Ok(h)
     }
@@ -304,11 +295,8 @@ impl Hugoniot {
             }
         }
         // the end with the smaller residual
-        let best = [lo, hi]
-            .into_iter()
-            .filter(|&x| x > 0.0)
-            .filter_map(|x| self.trial(up, x).ok().map(|t| (x, t)))
-            .min_by(|a, b| a.1.f.abs().total_cmp(&b.1.f.abs()));
+        let best =
+            [lo, hi].into_iter().filter(|&x| x > 0.0).filter_map(|x| self.trial(up, x).ok().map(|t| (x, t))).min_by(|a, b| a.1.f.abs().total_cmp(&b.1.f.abs()));
         let Some((x, t)) = best else {
             return Err(self.beyond(up, saw_hot || matches!(self.trial(up, hi), Err(Outside::Hot))));
         };
@@ -446,14 +434,7 @@ pub struct HugoniotArgs {
     #[arg(long, default_value_t = 1.0, allow_hyphen_values = true)]
     pub chi: f64,
     /// Particle velocities (m/s), comma-separated.
-    #[arg(
-        long,
-        value_delimiter = ',',
-        value_name = "LIST",
-        allow_hyphen_values = true,
-        required_unless_present = "impact",
-        conflicts_with = "impact"
-    )]
+    #[arg(long, value_delimiter = ',', value_name = "LIST", allow_hyphen_values = true, required_unless_present = "impact", conflicts_with = "impact")]
     pub up: Vec<f64>,
     /// Impact velocities (m/s), comma-separated: the target's shocked state.
     #[arg(long, value_delimiter = ',', value_name = "LIST", allow_hyphen_values = true)]
@@ -481,16 +462,12 @@ pub fn run(args: &HugoniotArgs) -> Result<String, String> {
         return Err(format!("--kappa {}: must be a finite number > 0", args.kappa));
     }
     if !(args.eps_e.is_finite() && args.eps_e <= 0.0) {
-        return Err(format!(
-            "--eps-e {}: must be a finite number <= 0 (strain is negative in compression)",
-            args.eps_e
-        ));
+        return Err(format!("--eps-e {}: must be a finite number <= 0 (strain is negative in compression)", args.eps_e));
     }
     if !(args.chi.is_finite() && args.chi > 0.0 && args.chi <= 1.0) {
         return Err(format!("--chi {}: must lie in (0, 1]", args.chi));
     }
-    let model = EpsAlpha::from_porosity(phi0, args.eps_e, args.kappa, 1.0, args.chi)
-        .map_err(|e| format!("--porosity {phi0}: {e}"))?;
+    let model = EpsAlpha::from_porosity(phi0, args.eps_e, args.kappa, 1.0, args.chi).map_err(|e| format!("--porosity {phi0}: {e}"))?;
     let alpha_e = model.alpha_e();
     if !(args.alpha_x.is_finite() && args.alpha_x >= 1.0 && args.alpha_x <= alpha_e) {
         return Err(format!(
@@ -515,11 +492,9 @@ pub fn run(args: &HugoniotArgs) -> Result<String, String> {
             return Err(format!("{name} {v}: must be a positive finite velocity in m/s"));
         }
     }
-    let table =
-        library::load(&args.material, Path::new(".")).map_err(|e| format!("--material {}: {e}", args.material))?;
+    let table = library::load(&args.material, Path::new(".")).map_err(|e| format!("--material {}: {e}", args.material))?;
     let source = table.source().to_string();
-    let target =
-        Hugoniot::new(Eos::Table(table), Some(model)).map_err(|e| format!("--material {}: {e}", args.material))?;
+    let target = Hugoniot::new(Eos::Table(table), Some(model)).map_err(|e| format!("--material {}: {e}", args.material))?;
     let flyer_kind = args.flyer.unwrap_or(Flyer::Same);
     let dense = if name == "--impact" && flyer_kind == Flyer::Dense { Some(target.solid()) } else { None };
 

@@ -1,8 +1,8 @@
 //! Boundary specifications: `"free_slip"`, `"outflow"`, `"periodic"`, or a table
 //! `{ kind = "velocity", velocity = 500.0 }` for a fixed-velocity wall (piston).
 
-use serde::de::{self, Deserializer, MapAccess, Visitor};
 use serde::Deserialize;
+use serde::de::{self, Deserializer, MapAccess, Visitor};
 use std::fmt;
 
 /// The kinds of boundary the solver knows.

@@ -113,11 +113,7 @@ fn with_suggestion(msg: &str) -> String {
     };
     let Some((bad, tail)) = rest.split_once('`') else { return msg };
     let candidates: Vec<&str> = tail.split('`').skip(1).step_by(2).collect();
-    let best = candidates
-        .iter()
-        .map(|c| (strsim::damerau_levenshtein(bad, c), *c))
-        .filter(|(d, c)| *d <= 2.max(c.len() / 3))
-        .min();
+    let best = candidates.iter().map(|c| (strsim::damerau_levenshtein(bad, c), *c)).filter(|(d, c)| *d <= 2.max(c.len() / 3)).min();
     match best {
         Some((_, c)) => format!("{msg}; did you mean `{c}`?"),
         None => msg,

@@ -149,7 +149,16 @@ fn default_subsamples() -> u32 {
 
 impl Default for Numerics {
     fn default() -> Self {
-        Self { viscosity_linear: default_avis(), viscosity_quadratic: default_avis2(), hourglass: 0.0, init_subsamples: default_subsamples(), first_sweep: default_sweep(), remap_ke_fix: true, interface: default_interface(), mixed_cell_closure: default_closure() }
+        Self {
+            viscosity_linear: default_avis(),
+            viscosity_quadratic: default_avis2(),
+            hourglass: 0.0,
+            init_subsamples: default_subsamples(),
+            first_sweep: default_sweep(),
+            remap_ke_fix: true,
+            interface: default_interface(),
+            mixed_cell_closure: default_closure(),
+        }
     }
 }
 
@@ -250,9 +259,20 @@ pub const VOID: &str = "void";
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum EosSpec {
     /// P = (γ−1)ρe; `cv` in J/kg/K.
-    IdealGas { gamma: f64, #[serde(default = "default_cv_gas")] cv: f64 },
+    IdealGas {
+        gamma: f64,
+        #[serde(default = "default_cv_gas")]
+        cv: f64,
+    },
     /// P = (γ−1)ρe − γP∞; `p_inf` in Pa, `rho_ref` kg/m³, `cv` J/kg/K.
-    StiffenedGas { gamma: f64, p_inf: f64, #[serde(default = "one")] rho_ref: f64, #[serde(default = "default_cv_liquid")] cv: f64 },
+    StiffenedGas {
+        gamma: f64,
+        p_inf: f64,
+        #[serde(default = "one")]
+        rho_ref: f64,
+        #[serde(default = "default_cv_liquid")]
+        cv: f64,
+    },
     /// Tillotson; SI units (A, B in Pa; E0, E_iv, E_cv in J/kg).
     Tillotson {
         rho0: f64,
@@ -270,7 +290,15 @@ pub enum EosSpec {
         t0: f64,
     },
     /// Mie–Grüneisen with linear Us–up reference: ρ0 (kg/m³), C0 (m/s), s, Γ0, c_v (J/kg/K), T0 (K).
-    MieGruneisen { rho0: f64, c0: f64, s: f64, gamma0: f64, cv: f64, #[serde(default = "default_t0")] t0: f64 },
+    MieGruneisen {
+        rho0: f64,
+        c0: f64,
+        s: f64,
+        gamma0: f64,
+        cv: f64,
+        #[serde(default = "default_t0")]
+        t0: f64,
+    },
     /// ANEOS-style table: a shipped table by name (`"dunite"`, `"serpentine"`) or a
     /// file (iSALE `#ANTAB` `.aneos`, SESAME 301 text, or our `#MSTAB`), relative to
     /// the scene file.

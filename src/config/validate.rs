@@ -79,7 +79,10 @@ pub fn validate(s: &Scene) -> Check {
     for (axis, lo, hi) in [("x", b.x_low.0, b.x_high.0), ("y", b.y_low.0, b.y_high.0)] {
         let (pl, ph) = (lo == BoundaryKind::Periodic, hi == BoundaryKind::Periodic);
         if pl != ph {
-            return fail(format!("boundary.{axis}_{}", if pl { "high" } else { "low" }), format!("boundary.{axis}_low and boundary.{axis}_high must both be \"periodic\" or neither"));
+            return fail(
+                format!("boundary.{axis}_{}", if pl { "high" } else { "low" }),
+                format!("boundary.{axis}_low and boundary.{axis}_high must both be \"periodic\" or neither"),
+            );
         }
         for (side, k) in [("low", lo), ("high", hi)] {
             if let BoundaryKind::Velocity(v) = k {

@@ -168,8 +168,7 @@ pub fn try_build_table(params: &SolidParams, grid: &Grid) -> Result<TableData, B
     let model = SolidModel::new(params)?;
     let grid = Grid::new(grid.rho.clone(), grid.temp.clone())?;
     let n = grid.len();
-    let (mut p, mut e, mut cs, mut s) =
-        (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
+    let (mut p, mut e, mut cs, mut s) = (Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n), Vec::with_capacity(n));
     for &t in &grid.temp {
         for &rho in &grid.rho {
             let st = model.state(rho, t);
@@ -200,10 +199,7 @@ fn describe(model: &SolidModel, grid: &Grid) -> Vec<String> {
     let (m, n, a) = model.expansion_constants();
     let (c32, c33) = model.thomas_fermi_constants();
     let mut d = vec![
-        format!(
-            "{}: mesoshock analytic solid EOS (cold TF/TFD curve + Debye, ANEOS-type solid branch; no melt, vapour or ionisation)",
-            p.name
-        ),
+        format!("{}: mesoshock analytic solid EOS (cold TF/TFD curve + Debye, ANEOS-type solid branch; no melt, vapour or ionisation)", p.name),
         format!("parameters from {}", p.source),
         format!(
             "rho0 {} kg/m3, T0 {} K, P0 {:e} Pa, C0 {} m/s, S1 {}, Gamma0 {}, gamma_inf {:.6}, theta0 {} K, {} atoms / {} kg/mol (3Nk {:.1} J/kg/K), Zbar {:.4}, E_coh {:e} J/kg, n_exp {}",

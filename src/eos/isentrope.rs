@@ -14,15 +14,7 @@ pub struct Isentrope {
 
 impl Isentrope {
     /// Tabulates between `rho_min` and `rho_max` (kg/m³) with step `dln` in ln ρ.
-    pub fn build(
-        rho0: f64,
-        t0: f64,
-        rho_min: f64,
-        rho_max: f64,
-        dln: f64,
-        pressure: impl Fn(f64, f64) -> f64,
-        gruneisen: impl Fn(f64, f64) -> f64,
-    ) -> Self {
+    pub fn build(rho0: f64, t0: f64, rho_min: f64, rho_max: f64, dln: f64, pressure: impl Fn(f64, f64) -> f64, gruneisen: impl Fn(f64, f64) -> f64) -> Self {
         let below = ((rho0 / rho_min).ln() / dln).ceil().max(1.0) as usize;
         let above = ((rho_max / rho0).ln() / dln).ceil().max(1.0) as usize;
         let n = below + above + 1;
@@ -39,10 +31,7 @@ impl Isentrope {
             let k2 = f(x + 0.5 * h, [y[0] + 0.5 * h * k1[0], y[1] + 0.5 * h * k1[1]]);
             let k3 = f(x + 0.5 * h, [y[0] + 0.5 * h * k2[0], y[1] + 0.5 * h * k2[1]]);
             let k4 = f(x + h, [y[0] + h * k3[0], y[1] + h * k3[1]]);
-            [
-                y[0] + h / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
-                y[1] + h / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
-            ]
+            [y[0] + h / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]), y[1] + h / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1])]
         };
         for (dir, count) in [(1.0, above), (-1.0, below)] {
             let mut y = [0.0, t0.ln()];

@@ -5,7 +5,7 @@
 //! clamp counters.
 
 use super::formats::{self, ours};
-use super::table::{TableError, TableErrorKind, TableEos};
+use super::table::{TableEos, TableError, TableErrorKind};
 use std::collections::HashMap;
 use std::path::Path;
 use std::sync::{Mutex, OnceLock};

@@ -5,15 +5,15 @@
 //! temperature (K) from a stated thermal model. The solver dispatches once per kernel
 //! call on the [`Eos`] enum, so the inner loops are monomorphic.
 
+pub mod build;
+pub mod formats;
 mod ideal_gas;
 mod isentrope;
+pub mod library;
 mod mie_gruneisen;
 mod stiffened_gas;
-pub mod tillotson;
 pub mod table;
-pub mod library;
-pub mod formats;
-pub mod build;
+pub mod tillotson;
 
 pub use ideal_gas::IdealGas;
 pub use isentrope::Isentrope;

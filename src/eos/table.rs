@@ -256,8 +256,7 @@ pub fn validate_structure(data: &TableData, source: &str, locate: Locator) -> Re
         ));
     }
     let n = nr * nt;
-    let mut arrays: Vec<(Quantity, &Vec<f64>)> =
-        vec![(Quantity::Pressure, &data.p), (Quantity::Energy, &data.e), (Quantity::Sound, &data.cs)];
+    let mut arrays: Vec<(Quantity, &Vec<f64>)> = vec![(Quantity::Pressure, &data.p), (Quantity::Energy, &data.e), (Quantity::Sound, &data.cs)];
     if let Some(s) = &data.s {
         arrays.push((Quantity::Entropy, s));
     }
@@ -274,12 +273,7 @@ pub fn validate_structure(data: &TableData, source: &str, locate: Locator) -> Re
     for (q, grid) in [(Quantity::Rho, &data.rho), (Quantity::Temp, &data.temp)] {
         for (i, &v) in grid.iter().enumerate() {
             if !v.is_finite() {
-                return Err(TableError::new(
-                    source,
-                    Some(position(q, i, nr, locate)),
-                    TableErrorKind::NonFinite,
-                    format!("{} grid value is {v}", q.name()),
-                ));
+                return Err(TableError::new(source, Some(position(q, i, nr, locate)), TableErrorKind::NonFinite, format!("{} grid value is {v}", q.name())));
             }
         }
         for i in 1..grid.len() {
@@ -308,13 +302,7 @@ pub fn validate_structure(data: &TableData, source: &str, locate: Locator) -> Re
                 source,
                 Some(position(*q, i, nr, locate)),
                 TableErrorKind::NonFinite,
-                format!(
-                    "{} is {} at rho = {:e} kg/m^3, T = {:e} K",
-                    q.name(),
-                    a[i],
-                    data.rho[i % nr],
-                    data.temp[i / nr]
-                ),
+                format!("{} is {} at rho = {:e} kg/m^3, T = {:e} K", q.name(), a[i], data.rho[i % nr], data.temp[i / nr]),
             ));
         }
     }
@@ -403,15 +391,7 @@ pub fn validate_physics(data: &TableData, source: &str, locate: Locator) -> Resu
         for j in 0..nt - 1 {
             if !(e(j + 1) > e(j)) {
                 bad += 1;
-                defects.push(EnergyDefect {
-                    i_rho: k,
-                    i_temp: j,
-                    rho: data.rho[k],
-                    t_lo: data.temp[j],
-                    t_hi: data.temp[j + 1],
-                    e_lo: e(j),
-                    e_hi: e(j + 1),
-                });
+                defects.push(EnergyDefect { i_rho: k, i_temp: j, rho: data.rho[k], t_lo: data.temp[j], t_hi: data.temp[j + 1], e_lo: e(j), e_hi: e(j + 1) });
             }
         }
         if 2 * bad > nt - 1 {
@@ -569,14 +549,7 @@ impl TableEos {
             .collect();
         let mono_from = (0..nr - 1).map(|k| col_mono[k].max(col_mono[k + 1]) as u32).collect();
         Ok(Self {
-            inner: Arc::new(Inner {
-                data,
-                source: source.to_string(),
-                nodes,
-                mono_from,
-                defects,
-                clamps: ClampCounters::default(),
-            }),
+            inner: Arc::new(Inner { data, source: source.to_string(), nodes, mono_from, defects, clamps: ClampCounters::default() }),
             c_min: DEFAULT_SOUND_FLOOR,
         })
     }
@@ -934,13 +907,11 @@ impl TableEos {
         let (p0, e0, c0) = self.bilinear(k, w, j, wt);
         densities
             .iter()
-            .filter_map(|&rho| {
-                if rho == rho0 {
-                    Some(HugoniotPoint { rho, t: t0, p: p0, e: e0, us: c0, up: 0.0 })
-                } else {
-                    self.hugoniot_at(rho0, e0, p0, rho)
-                }
-            })
+            .filter_map(
+                |&rho| {
+                    if rho == rho0 { Some(HugoniotPoint { rho, t: t0, p: p0, e: e0, us: c0, up: 0.0 }) } else { self.hugoniot_at(rho0, e0, p0, rho) }
+                },
+            )
             .collect()
     }
 
@@ -1024,19 +995,14 @@ impl TableEos {
             }
         }
         let defects = &self.inner.defects;
-        let _ = writeln!(
-            s,
-            "E(T) non-monotone intervals (accepted; inversion takes the highest-T crossing): {}",
-            defects.len()
-        );
+        let _ = writeln!(s, "E(T) non-monotone intervals (accepted; inversion takes the highest-T crossing): {}", defects.len());
         // grouped by T interval
         let mut js: Vec<usize> = defects.iter().map(|x| x.i_temp).collect();
         js.sort_unstable();
         js.dedup();
         for j in js {
             let on: Vec<&EnergyDefect> = defects.iter().filter(|x| x.i_temp == j).collect();
-            let (rlo, rhi) =
-                (on.iter().map(|x| x.rho).fold(f64::INFINITY, f64::min), on.iter().map(|x| x.rho).fold(0.0, f64::max));
+            let (rlo, rhi) = (on.iter().map(|x| x.rho).fold(f64::INFINITY, f64::min), on.iter().map(|x| x.rho).fold(0.0, f64::max));
             let drop = on.iter().map(|x| x.e_lo - x.e_hi).fold(0.0, f64::max);
             let _ = writeln!(
                 s,
@@ -1053,15 +1019,7 @@ impl TableEos {
         let _ = writeln!(s, "principal Hugoniot from (rho_ref, T_ref), P0 = {p0:.4e} Pa, E0 = {e0:.6e} J/kg:");
         let _ = writeln!(s, "  {:>12} {:>10} {:>10} {:>10} {:>10}", "rho kg/m^3", "T K", "P GPa", "up km/s", "Us km/s");
         for h in &hug {
-            let _ = writeln!(
-                s,
-                "  {:>12.2} {:>10.1} {:>10.3} {:>10.4} {:>10.4}",
-                h.rho,
-                h.t,
-                h.p * 1e-9,
-                h.up * 1e-3,
-                h.us * 1e-3
-            );
+            let _ = writeln!(s, "  {:>12.2} {:>10.1} {:>10.3} {:>10.4} {:>10.4}", h.rho, h.t, h.p * 1e-9, h.up * 1e-3, h.us * 1e-3);
         }
         let c = self.clamps();
         let _ = writeln!(s, "clamps so far: {c}");
@@ -1110,18 +1068,7 @@ mod tests {
                 cs.push(3000.0 + r * 0.1 + t * 0.01);
             }
         }
-        TableData {
-            description: vec!["synthetic".into()],
-            rho,
-            temp,
-            p,
-            e,
-            cs,
-            s: None,
-            t_ref: 300.0,
-            rho_ref: 2000.0,
-            p_ref: 1e5,
-        }
+        TableData { description: vec!["synthetic".into()], rho, temp, p, e, cs, s: None, t_ref: 300.0, rho_ref: 2000.0, p_ref: 1e5 }
     }
 
     #[test]

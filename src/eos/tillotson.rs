@@ -139,7 +139,11 @@ impl EquationOfState for Tillotson {
         }
         for _ in 0..200 {
             let mid = 0.5 * (lo + hi);
-            if self.pressure(rho, mid) < p_target { lo = mid } else { hi = mid }
+            if self.pressure(rho, mid) < p_target {
+                lo = mid
+            } else {
+                hi = mid
+            }
             if hi - lo <= 1e-13 * hi.abs().max(1.0) {
                 break;
             }

@@ -8,18 +8,7 @@ use crate::grid::Grid;
 
 /// u¹ = u⁰ + Δt F / M on nodes `0..=nx × 0..=ny`; `kh` adds anti-hourglass forces.
 #[allow(clippy::too_many_arguments)]
-pub fn accelerate(
-    g: &Grid,
-    dt: f64,
-    rho0: &[f64],
-    p: &[f64],
-    q: &[f64],
-    kh: Option<(&[f64], &[f64])>,
-    u0: &[f64],
-    v0: &[f64],
-    u1: &mut [f64],
-    v1: &mut [f64],
-) {
+pub fn accelerate(g: &Grid, dt: f64, rho0: &[f64], p: &[f64], q: &[f64], kh: Option<(&[f64], &[f64])>, u0: &[f64], v0: &[f64], u1: &mut [f64], v1: &mut [f64]) {
     let s = g.stride();
     let vol = g.cell_volume();
     let (hx, hy) = (0.5 * g.dy, 0.5 * g.dx);

@@ -1,7 +1,7 @@
 //! Stage `eos`: pressure and sound speed of every cell from (ρ, e).
 
 use super::kernel::par_fill2;
-use crate::eos::{EquationOfState, Eos};
+use crate::eos::{Eos, EquationOfState};
 use crate::grid::Grid;
 use crate::with_eos;
 

@@ -18,8 +18,8 @@
 //! volume it gives up becomes void (SALEc `calculate_state_correct`). This is how
 //! spall and free surfaces open space in the grid.
 
-use super::kernel::{par_fill2, par_fill_n};
-use crate::eos::{EquationOfState, Eos};
+use super::kernel::{par_fill_n, par_fill2};
+use crate::eos::{Eos, EquationOfState};
 use crate::grid::Grid;
 use crate::porosity::EpsAlpha;
 

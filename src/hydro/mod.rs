@@ -213,10 +213,9 @@ pub enum SolverError {
 impl std::fmt::Display for SolverError {
     fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
         match self {
-            SolverError::TimestepCollapse { dt, floor, cell, time, cycle } => write!(
-                f,
-                "time step {dt:.3e} s fell below the floor time.dt_min = {floor:.3e} s at cell {cell:?} (cycle {cycle}, t = {time:.6e} s)"
-            ),
+            SolverError::TimestepCollapse { dt, floor, cell, time, cycle } => {
+                write!(f, "time step {dt:.3e} s fell below the floor time.dt_min = {floor:.3e} s at cell {cell:?} (cycle {cycle}, t = {time:.6e} s)")
+            }
             SolverError::NonFinite { cell, time, cycle } => {
                 write!(f, "non-finite state (NaN or infinity) at cell {cell:?} (cycle {cycle}, t = {time:.6e} s)")
             }
@@ -304,7 +303,13 @@ impl Solver {
             if let Some(m) = &self.materials {
                 // No artificial viscosity where the cell holds void (SALEc): a free
                 // surface or a closing gap is not a shock.
-                kernel::par_update(g, &mut s.viscosity, (0, g.nx as isize - 1), (0, g.ny as isize - 1), |k, q| if m.void_fraction0(k) > 1e-9 { 0.0 } else { q });
+                kernel::par_update(
+                    g,
+                    &mut s.viscosity,
+                    (0, g.nx as isize - 1),
+                    (0, g.ny as isize - 1),
+                    |k, q| if m.void_fraction0(k) > 1e-9 { 0.0 } else { q },
+                );
             }
         }
         timestep::cfl_limit(g, p.cfl, p.viscosity_linear, p.viscosity_quadratic, &s.soundspeed, &s.xvel0, &s.yvel0)

@@ -32,10 +32,7 @@
 
 use std::path::{Path, PathBuf};
 
-use hdf5_pure::{
-    AttrValue, DatasetBuilder, File, FileAccessProperties, FileBuilder, FileLocking, Group,
-    MaxExtent,
-};
+use hdf5_pure::{AttrValue, DatasetBuilder, File, FileAccessProperties, FileBuilder, FileLocking, Group, MaxExtent};
 
 use super::xdmf::{SnapshotEntry, write_xdmf};
 
@@ -182,26 +179,15 @@ impl DiagnosticsSeries {
             ("internal_energy", &self.internal_energy, "J/m"),
             ("kinetic_energy", &self.kinetic_energy, "J/m"),
             ("total_energy", &self.total_energy, "J/m"),
-            (
-                "remap_kinetic_energy_loss",
-                &self.remap_kinetic_energy_loss,
-                "J/m",
-            ),
+            ("remap_kinetic_energy_loss", &self.remap_kinetic_energy_loss, "J/m"),
         ]
     }
 
     /// True when every series of `self` starts with the corresponding series of
     /// `old` (bit-for-bit), i.e. `self` only appends samples to `old`.
     fn extends(&self, old: &DiagnosticsSeries) -> bool {
-        let prefix_f64 = |new: &[f64], old: &[f64]| {
-            new.len() >= old.len() && new.iter().zip(old).all(|(a, b)| a.to_bits() == b.to_bits())
-        };
-        self.cycle.starts_with(&old.cycle)
-            && self
-                .f64_series()
-                .iter()
-                .zip(old.f64_series().iter())
-                .all(|(n, o)| prefix_f64(n.1, o.1))
+        let prefix_f64 = |new: &[f64], old: &[f64]| new.len() >= old.len() && new.iter().zip(old).all(|(a, b)| a.to_bits() == b.to_bits());
+        self.cycle.starts_with(&old.cycle) && self.f64_series().iter().zip(old.f64_series().iter()).all(|(n, o)| prefix_f64(n.1, o.1))
     }
 }
 
@@ -329,20 +315,11 @@ impl RunWriter {
     /// exists, and with [`OutputError::PartialExists`] if the `.partial` file
     /// exists, unless `force`, in which case both (and any old XDMF file) are
     /// removed/overwritten.
-    pub fn create(
-        final_path: &Path,
-        prov: &Provenance,
-        x_nodes: &[f64],
-        y_nodes: &[f64],
-        force: bool,
-    ) -> Result<Self, OutputError> {
+    pub fn create(final_path: &Path, prov: &Provenance, x_nodes: &[f64], y_nodes: &[f64], force: bool) -> Result<Self, OutputError> {
         let final_path = final_path.to_path_buf();
         let file_name = final_path
             .file_name()
-            .ok_or_else(|| OutputError::InvalidPath {
-                path: final_path.clone(),
-                reason: "the path has no file name".into(),
-            })?
+            .ok_or_else(|| OutputError::InvalidPath { path: final_path.clone(), reason: "the path has no file name".into() })?
             .to_os_string();
         let mut partial_name = file_name.clone();
         partial_name.push(".partial");
@@ -360,11 +337,7 @@ impl RunWriter {
         for (path, partial) in [(&final_path, false), (&partial_path, true)] {
             if path.exists() {
                 if !force {
-                    return Err(if partial {
-                        OutputError::PartialExists { path: path.clone() }
-                    } else {
-                        OutputError::Exists { path: path.clone() }
-                    });
+                    return Err(if partial { OutputError::PartialExists { path: path.clone() } } else { OutputError::Exists { path: path.clone() } });
                 }
                 std::fs::remove_file(path).map_err(|source| OutputError::Io {
                     path: path.clone(),
@@ -392,45 +365,24 @@ impl RunWriter {
         b.set_attr("units", text(UNITS_DESCRIPTION));
         b.set_attr("complete", AttrValue::I64(0));
 
-        let centres = |n: &[f64]| {
-            n.windows(2)
-                .map(|w| 0.5 * (w[0] + w[1]))
-                .collect::<Vec<_>>()
-        };
+        let centres = |n: &[f64]| n.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect::<Vec<_>>();
         let x_cells = centres(x_nodes);
         let y_cells = centres(y_nodes);
         let mut grid = b.create_group("grid");
-        for (name, values) in [
-            ("x_nodes", x_nodes),
-            ("y_nodes", y_nodes),
-            ("x_cells", &x_cells[..]),
-            ("y_cells", &y_cells[..]),
-        ] {
-            grid.create_dataset(name)
-                .with_f64_data(values)
-                .with_shape(&[values.len() as u64])
-                .set_attr("units", AttrValue::String("m".into()));
+        for (name, values) in [("x_nodes", x_nodes), ("y_nodes", y_nodes), ("x_cells", &x_cells[..]), ("y_cells", &y_cells[..])] {
+            grid.create_dataset(name).with_f64_data(values).with_shape(&[values.len() as u64]).set_attr("units", AttrValue::String("m".into()));
         }
         b.add_group(grid.finish());
         let fields = b.create_group("fields");
         b.add_group(fields.finish());
         let mut diagnostics = b.create_group("diagnostics");
         let empty = DiagnosticsSeries::default();
-        diagnostics
-            .create_dataset("cycle")
-            .with_u64_data(&[])
-            .with_shape(&[0])
-            .with_maxshape(&[MaxExtent::Unlimited])
-            .with_chunks(&[DIAG_CHUNK]);
+        diagnostics.create_dataset("cycle").with_u64_data(&[]).with_shape(&[0]).with_maxshape(&[MaxExtent::Unlimited]).with_chunks(&[DIAG_CHUNK]);
         for (name, values, unit) in empty.f64_series() {
             diag_dataset(diagnostics.create_dataset(name), values, unit);
         }
         b.add_group(diagnostics.finish());
-        b.write(&partial_path).map_err(|source| OutputError::Hdf5 {
-            path: partial_path.clone(),
-            action: "creating the file".into(),
-            source,
-        })?;
+        b.write(&partial_path).map_err(|source| OutputError::Hdf5 { path: partial_path.clone(), action: "creating the file".into(), source })?;
 
         Ok(RunWriter {
             final_path,
@@ -469,11 +421,7 @@ impl RunWriter {
     /// group otherwise), leaves the root
     /// attr `complete = 0`, commits and closes the file, then refreshes the
     /// XDMF descriptor (pointing at the `.partial` file).
-    pub fn write_snapshot(
-        &mut self,
-        snap: &Snapshot,
-        diag: &DiagnosticsSeries,
-    ) -> Result<(), OutputError> {
+    pub fn write_snapshot(&mut self, snap: &Snapshot, diag: &DiagnosticsSeries) -> Result<(), OutputError> {
         self.validate_snapshot(snap)?;
         let (nx, ny) = (self.nx(), self.ny());
         let group = format!("fields/{:06}", snap.index);
@@ -487,33 +435,18 @@ impl RunWriter {
             for field in &snap.fields {
                 let (rows, cols) = field.centring.shape(nx, ny);
                 root.create_dataset(&format!("{group}/{}", field.name), |b| {
-                    b.with_f64_data(field.data)
-                        .with_shape(&[rows as u64, cols as u64]);
+                    b.with_f64_data(field.data).with_shape(&[rows as u64, cols as u64]);
                     if let Some(level) = deflate {
-                        let chunk_rows =
-                            (MAX_CHUNK_ELEMENTS / cols).clamp(1, MAX_CHUNK_ROWS.min(rows));
-                        b.with_chunks(&[chunk_rows as u64, cols as u64])
-                            .with_shuffle()
-                            .with_deflate(level);
+                        let chunk_rows = (MAX_CHUNK_ELEMENTS / cols).clamp(1, MAX_CHUNK_ROWS.min(rows));
+                        b.with_chunks(&[chunk_rows as u64, cols as u64]).with_shuffle().with_deflate(level);
                     }
-                    b.set_attr("units", AttrValue::String(field.unit.to_string()))
-                        .set_attr(
-                            "centring",
-                            AttrValue::String(field.centring.as_str().into()),
-                        );
+                    b.set_attr("units", AttrValue::String(field.unit.to_string())).set_attr("centring", AttrValue::String(field.centring.as_str().into()));
                 })?;
             }
             stage_diagnostics(root, &self.diag_written, diag)
         })?;
         self.diag_written.clone_from(diag);
-        self.snapshots.push((
-            snap.index,
-            snap.time,
-            snap.fields
-                .iter()
-                .map(|f| (f.name.to_string(), f.centring))
-                .collect(),
-        ));
+        self.snapshots.push((snap.index, snap.time, snap.fields.iter().map(|f| (f.name.to_string(), f.centring)).collect()));
         self.write_xdmf_for(&self.partial_path)
     }
 
@@ -521,22 +454,16 @@ impl RunWriter {
     /// [`write_snapshot`](Self::write_snapshot) does), sets root attrs
     /// `complete = 1` and the summary, commits, renames the `.partial` file to
     /// its final name, and writes the XDMF beside it. Returns the final path.
-    pub fn finish(
-        self,
-        summary: &RunSummary,
-        diag: &DiagnosticsSeries,
-    ) -> Result<PathBuf, OutputError> {
+    pub fn finish(self, summary: &RunSummary, diag: &DiagnosticsSeries) -> Result<PathBuf, OutputError> {
         self.edit("finalising the run file", |root| {
             stage_diagnostics(root, &self.diag_written, diag)?;
             stage_summary(root, summary)?;
             root.set_attr("complete", AttrValue::I64(1))
         })?;
-        std::fs::rename(&self.partial_path, &self.final_path).map_err(|source| {
-            OutputError::Io {
-                path: self.partial_path.clone(),
-                action: format!("renaming to {}", self.final_path.display()),
-                source,
-            }
+        std::fs::rename(&self.partial_path, &self.final_path).map_err(|source| OutputError::Io {
+            path: self.partial_path.clone(),
+            action: format!("renaming to {}", self.final_path.display()),
+            source,
         })?;
         self.write_xdmf_for(&self.final_path)?;
         Ok(self.final_path)
@@ -546,12 +473,7 @@ impl RunWriter {
     /// attrs `complete = 0`, `incomplete_reason = reason` and the summary,
     /// commits, and leaves the file at its `.partial` name with the XDMF
     /// pointing at it. Returns the `.partial` path.
-    pub fn abort(
-        self,
-        summary: &RunSummary,
-        diag: &DiagnosticsSeries,
-        reason: &str,
-    ) -> Result<PathBuf, OutputError> {
+    pub fn abort(self, summary: &RunSummary, diag: &DiagnosticsSeries, reason: &str) -> Result<PathBuf, OutputError> {
         self.edit("recording the aborted run", |root| {
             stage_diagnostics(root, &self.diag_written, diag)?;
             stage_summary(root, summary)?;
@@ -580,11 +502,7 @@ impl RunWriter {
 
     /// Checks a snapshot against the grid before anything is written.
     fn validate_snapshot(&self, snap: &Snapshot) -> Result<(), OutputError> {
-        let bad = |reason: String| OutputError::InvalidSnapshot {
-            path: self.partial_path.clone(),
-            index: snap.index,
-            reason,
-        };
+        let bad = |reason: String| OutputError::InvalidSnapshot { path: self.partial_path.clone(), index: snap.index, reason };
         if self.snapshots.iter().any(|s| s.0 == snap.index) {
             return Err(bad("this snapshot index was already written".into()));
         }
@@ -612,16 +530,8 @@ impl RunWriter {
 
     /// Opens the `.partial` file for editing, stages `stage` on its root,
     /// commits and closes it. The file is held open only for this call.
-    fn edit(
-        &self,
-        action: &str,
-        stage: impl FnOnce(&Group) -> Result<(), hdf5_pure::Error>,
-    ) -> Result<(), OutputError> {
-        let err = |source| OutputError::Hdf5 {
-            path: self.partial_path.clone(),
-            action: action.to_string(),
-            source,
-        };
+    fn edit(&self, action: &str, stage: impl FnOnce(&Group) -> Result<(), hdf5_pure::Error>) -> Result<(), OutputError> {
+        let err = |source| OutputError::Hdf5 { path: self.partial_path.clone(), action: action.to_string(), source };
         let file = open_for_edit(&self.partial_path).map_err(err)?;
         {
             let root = file.root();
@@ -634,18 +544,8 @@ impl RunWriter {
     /// Writes the XDMF descriptor for the snapshots so far, referencing
     /// `h5_path` by its base name.
     fn write_xdmf_for(&self, h5_path: &Path) -> Result<(), OutputError> {
-        let h5_name = h5_path
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        write_xdmf(
-            &self.xmf_path,
-            &h5_name,
-            &self.x_nodes,
-            &self.y_nodes,
-            &self.snapshots,
-        )
-        .map_err(|source| OutputError::Io {
+        let h5_name = h5_path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        write_xdmf(&self.xmf_path, &h5_name, &self.x_nodes, &self.y_nodes, &self.snapshots).map_err(|source| OutputError::Io {
             path: self.xmf_path.clone(),
             action: "writing the XDMF descriptor".into(),
             source,
@@ -665,10 +565,7 @@ pub fn xmf_path_for(final_path: &Path) -> PathBuf {
 /// readers until the superblock is repointed.
 fn open_for_edit(path: &Path) -> Result<File, hdf5_pure::Error> {
     match File::open_rw(path) {
-        Err(hdf5_pure::Error::FileLocked(_)) => File::open_rw_with_options(
-            path,
-            FileAccessProperties::new().with_locking(FileLocking::Disabled),
-        ),
+        Err(hdf5_pure::Error::FileLocked(_)) => File::open_rw_with_options(path, FileAccessProperties::new().with_locking(FileLocking::Disabled)),
         other => other,
     }
 }
@@ -678,26 +575,14 @@ fn open_for_edit(path: &Path) -> Result<File, hdf5_pure::Error> {
 /// only the new samples to the chunked, unlimited datasets, so the cost per
 /// call is proportional to the new samples and no dead copies pile up in the
 /// file; otherwise the whole group is replaced.
-fn stage_diagnostics(
-    root: &Group,
-    written: &DiagnosticsSeries,
-    diag: &DiagnosticsSeries,
-) -> Result<(), hdf5_pure::Error> {
+fn stage_diagnostics(root: &Group, written: &DiagnosticsSeries, diag: &DiagnosticsSeries) -> Result<(), hdf5_pure::Error> {
     // Append only onto what the file is known to hold: the in-memory record
     // must be a prefix of `diag` and match the datasets' current lengths.
     let stored_len = |name: &str| -> Option<usize> {
-        let shape = root
-            .dataset(&format!("diagnostics/{name}"))
-            .ok()?
-            .shape()
-            .ok()?;
+        let shape = root.dataset(&format!("diagnostics/{name}")).ok()?.shape().ok()?;
         (shape.len() == 1).then(|| shape[0] as usize)
     };
-    let in_sync = stored_len("cycle") == Some(written.cycle.len())
-        && written
-            .f64_series()
-            .iter()
-            .all(|(name, old, _)| stored_len(name) == Some(old.len()));
+    let in_sync = stored_len("cycle") == Some(written.cycle.len()) && written.f64_series().iter().all(|(name, old, _)| stored_len(name) == Some(old.len()));
     if in_sync && diag.extends(written) {
         let tail = &diag.cycle[written.cycle.len()..];
         if !tail.is_empty() {
@@ -705,14 +590,12 @@ fn stage_diagnostics(
                 a.append(tail);
             })?;
         }
-        for ((name, new, _), (_, old, _)) in diag.f64_series().into_iter().zip(written.f64_series())
-        {
+        for ((name, new, _), (_, old, _)) in diag.f64_series().into_iter().zip(written.f64_series()) {
             let tail = &new[old.len()..];
             if !tail.is_empty() {
-                root.dataset(&format!("diagnostics/{name}"))?
-                    .append_staged(|a| {
-                        a.append(tail);
-                    })?;
+                root.dataset(&format!("diagnostics/{name}"))?.append_staged(|a| {
+                    a.append(tail);
+                })?;
             }
         }
         return Ok(());
@@ -720,10 +603,7 @@ fn stage_diagnostics(
     root.delete("diagnostics")?;
     root.create_group("diagnostics")?;
     root.create_dataset("diagnostics/cycle", |b| {
-        b.with_u64_data(&diag.cycle)
-            .with_shape(&[diag.cycle.len() as u64])
-            .with_maxshape(&[MaxExtent::Unlimited])
-            .with_chunks(&[DIAG_CHUNK]);
+        b.with_u64_data(&diag.cycle).with_shape(&[diag.cycle.len() as u64]).with_maxshape(&[MaxExtent::Unlimited]).with_chunks(&[DIAG_CHUNK]);
     })?;
     for (name, values, unit) in diag.f64_series() {
         root.create_dataset(&format!("diagnostics/{name}"), |b| {
@@ -748,16 +628,10 @@ fn stage_summary(root: &Group, s: &RunSummary) -> Result<(), hdf5_pure::Error> {
     root.set_attr("cycles", AttrValue::I64(to_i64(s.cycles)))?;
     root.set_attr("model_time", AttrValue::F64(s.model_time))?;
     root.set_attr("wall_seconds", AttrValue::F64(s.wall_seconds))?;
-    root.set_attr(
-        "cell_updates_per_second",
-        AttrValue::F64(s.cell_updates_per_second),
-    )?;
+    root.set_attr("cell_updates_per_second", AttrValue::F64(s.cell_updates_per_second))?;
     root.set_attr("mass_drift", AttrValue::F64(s.mass_drift))?;
     root.set_attr("energy_drift", AttrValue::F64(s.energy_drift))?;
-    root.set_attr(
-        "momentum_drift",
-        AttrValue::F64Array(s.momentum_drift.to_vec()),
-    )?;
+    root.set_attr("momentum_drift", AttrValue::F64Array(s.momentum_drift.to_vec()))?;
     root.set_attr("eos_clamps", AttrValue::I64(to_i64(s.eos_clamps)))?;
     root.set_attr("void_insertions", AttrValue::I64(to_i64(s.void_insertions)))?;
     root.set_attr("threads", AttrValue::I64(to_i64(s.threads as u64)))
@@ -776,15 +650,9 @@ fn to_i64(v: u64) -> i64 {
 
 /// Node coordinates must be finite, strictly increasing, and at least 2.
 fn validate_nodes(path: &Path, axis: &str, nodes: &[f64]) -> Result<(), OutputError> {
-    let bad = |reason: String| OutputError::InvalidGrid {
-        path: path.to_path_buf(),
-        reason,
-    };
+    let bad = |reason: String| OutputError::InvalidGrid { path: path.to_path_buf(), reason };
     if nodes.len() < 2 {
-        return Err(bad(format!(
-            "{axis}_nodes has {} entries, need at least 2",
-            nodes.len()
-        )));
+        return Err(bad(format!("{axis}_nodes has {} entries, need at least 2", nodes.len())));
     }
     if nodes.iter().any(|v| !v.is_finite()) {
         return Err(bad(format!("{axis}_nodes contains a non-finite value")));
@@ -821,14 +689,10 @@ mod tests {
 
     /// Cell values `base + 10 j + i`, node values `-(base + 10 j + i)`.
     fn cell(base: f64) -> Vec<f64> {
-        (0..NY)
-            .flat_map(|j| (0..NX).map(move |i| base + 10.0 * j as f64 + i as f64))
-            .collect()
+        (0..NY).flat_map(|j| (0..NX).map(move |i| base + 10.0 * j as f64 + i as f64)).collect()
     }
     fn node(base: f64) -> Vec<f64> {
-        (0..=NY)
-            .flat_map(|j| (0..=NX).map(move |i| -(base + 10.0 * j as f64 + i as f64)))
-            .collect()
+        (0..=NY).flat_map(|j| (0..=NX).map(move |i| -(base + 10.0 * j as f64 + i as f64))).collect()
     }
 
     fn diag_upto(n: usize) -> DiagnosticsSeries {
@@ -856,24 +720,9 @@ mod tests {
             time: index as f64 * 1e-6,
             cycle: index as u64 * 50,
             fields: vec![
-                FieldData {
-                    name: "density",
-                    unit: "kg/m^3",
-                    centring: Centring::Cell,
-                    data: &rho,
-                },
-                FieldData {
-                    name: "pressure",
-                    unit: "Pa",
-                    centring: Centring::Cell,
-                    data: &p,
-                },
-                FieldData {
-                    name: "vx",
-                    unit: "m/s",
-                    centring: Centring::Node,
-                    data: &vx,
-                },
+                FieldData { name: "density", unit: "kg/m^3", centring: Centring::Cell, data: &rho },
+                FieldData { name: "pressure", unit: "Pa", centring: Centring::Cell, data: &p },
+                FieldData { name: "vx", unit: "m/s", centring: Centring::Node, data: &vx },
             ],
         };
         w.write_snapshot(&snap, d).unwrap();
@@ -895,10 +744,7 @@ mod tests {
     }
 
     fn attr_str(a: &std::collections::HashMap<String, AttrValue>, k: &str) -> String {
-        a.get(k)
-            .and_then(AttrValue::as_str)
-            .unwrap_or_else(|| panic!("attr {k}: {:?}", a.get(k)))
-            .to_string()
+        a.get(k).and_then(AttrValue::as_str).unwrap_or_else(|| panic!("attr {k}: {:?}", a.get(k))).to_string()
     }
 
     #[test]
@@ -914,13 +760,7 @@ mod tests {
         {
             let f = File::open(w.partial_path()).unwrap();
             assert_eq!(f.root().attrs().unwrap()["complete"], AttrValue::I64(0));
-            assert_eq!(
-                f.dataset("fields/000000/density")
-                    .unwrap()
-                    .read_f64()
-                    .unwrap(),
-                cell(0.0)
-            );
+            assert_eq!(f.dataset("fields/000000/density").unwrap().read_f64().unwrap(), cell(0.0));
         }
         write_snap(&mut w, 1, &diag_upto(2));
         let out = w.finish(&summary(), &diag_upto(3)).unwrap();
@@ -939,17 +779,11 @@ mod tests {
         assert_eq!(a["cell_updates_per_second"], AttrValue::F64(400.0));
         assert_eq!(a["mass_drift"], AttrValue::F64(1e-15));
         assert_eq!(a["energy_drift"], AttrValue::F64(-2e-12));
-        assert_eq!(
-            a["momentum_drift"],
-            AttrValue::F64Array(vec![3e-14, -4e-14])
-        );
+        assert_eq!(a["momentum_drift"], AttrValue::F64Array(vec![3e-14, -4e-14]));
         assert_eq!(attr_str(&a, "config"), "[grid]\nnx = 3\nny = 2\n");
         assert_eq!(attr_str(&a, "mesoshock_version"), "0.1.0");
         assert_eq!(attr_str(&a, "scene_path"), "scene.toml");
-        assert_eq!(
-            attr_str(&a, "command_line"),
-            "mesoshock run scene.toml -o run.h5"
-        );
+        assert_eq!(attr_str(&a, "command_line"), "mesoshock run scene.toml -o run.h5");
         assert_eq!(attr_str(&a, "units"), UNITS_DESCRIPTION);
         assert!(!a.contains_key("incomplete_reason"));
 
@@ -991,28 +825,10 @@ mod tests {
 
         // Diagnostics: the series passed to finish, with units.
         let d = diag_upto(3);
-        assert_eq!(
-            f.dataset("diagnostics/cycle").unwrap().read_u64().unwrap(),
-            d.cycle
-        );
-        assert!(
-            !f.dataset("diagnostics/cycle")
-                .unwrap()
-                .attrs()
-                .unwrap()
-                .contains_key("units")
-        );
-        assert_eq!(
-            f.dataset("diagnostics/time").unwrap().read_f64().unwrap(),
-            d.time
-        );
-        assert_eq!(
-            f.dataset("diagnostics/total_energy")
-                .unwrap()
-                .read_f64()
-                .unwrap(),
-            d.total_energy
-        );
+        assert_eq!(f.dataset("diagnostics/cycle").unwrap().read_u64().unwrap(), d.cycle);
+        assert!(!f.dataset("diagnostics/cycle").unwrap().attrs().unwrap().contains_key("units"));
+        assert_eq!(f.dataset("diagnostics/time").unwrap().read_f64().unwrap(), d.time);
+        assert_eq!(f.dataset("diagnostics/total_energy").unwrap().read_f64().unwrap(), d.total_energy);
         for (name, unit) in DIAGNOSTICS_UNITS {
             let ds = f.dataset(&format!("diagnostics/{name}")).unwrap();
             assert_eq!(ds.shape().unwrap(), [3]);
@@ -1035,9 +851,7 @@ mod tests {
         let (x, y) = nodes();
         let mut w = RunWriter::create(&final_path, &prov(), &x, &y, false).unwrap();
         write_snap(&mut w, 0, &diag_upto(1));
-        let out = w
-            .abort(&summary(), &diag_upto(2), "interrupted (SIGINT)")
-            .unwrap();
+        let out = w.abort(&summary(), &diag_upto(2), "interrupted (SIGINT)").unwrap();
         assert_eq!(out, dir.path().join("run.h5.partial"));
         assert!(!final_path.exists());
 
@@ -1046,21 +860,9 @@ mod tests {
         assert_eq!(a["complete"], AttrValue::I64(0));
         assert_eq!(attr_str(&a, "incomplete_reason"), "interrupted (SIGINT)");
         assert_eq!(a["cycles"], AttrValue::I64(100));
-        assert_eq!(
-            f.dataset("fields/000000/density")
-                .unwrap()
-                .read_f64()
-                .unwrap(),
-            cell(0.0)
-        );
-        assert_eq!(
-            f.dataset("fields/000000/vx").unwrap().read_f64().unwrap(),
-            node(0.0)
-        );
-        assert_eq!(
-            f.dataset("diagnostics/mass").unwrap().read_f64().unwrap(),
-            diag_upto(2).mass
-        );
+        assert_eq!(f.dataset("fields/000000/density").unwrap().read_f64().unwrap(), cell(0.0));
+        assert_eq!(f.dataset("fields/000000/vx").unwrap().read_f64().unwrap(), node(0.0));
+        assert_eq!(f.dataset("diagnostics/mass").unwrap().read_f64().unwrap(), diag_upto(2).mass);
         let xmf = std::fs::read_to_string(dir.path().join("run.xmf")).unwrap();
         assert!(xmf.contains("run.h5.partial:/fields/000000/density"));
     }
@@ -1069,17 +871,8 @@ mod tests {
     fn abort_before_any_snapshot_has_empty_diagnostics() {
         let dir = tempfile::tempdir().unwrap();
         let (x, y) = nodes();
-        let w = RunWriter::create(
-            &dir.path().join("r.h5"),
-            &Provenance::default(),
-            &x,
-            &y,
-            false,
-        )
-        .unwrap();
-        let out = w
-            .abort(&RunSummary::default(), &DiagnosticsSeries::default(), "")
-            .unwrap();
+        let w = RunWriter::create(&dir.path().join("r.h5"), &Provenance::default(), &x, &y, false).unwrap();
+        let out = w.abort(&RunSummary::default(), &DiagnosticsSeries::default(), "").unwrap();
         let f = File::open(&out).unwrap();
         let a = f.root().attrs().unwrap();
         assert_eq!(a["complete"], AttrValue::I64(0));
@@ -1097,10 +890,7 @@ mod tests {
         let err = RunWriter::create(&final_path, &prov(), &x, &y, false).unwrap_err();
         assert!(matches!(err, OutputError::Exists { .. }));
         let msg = err.to_string();
-        assert!(
-            msg.contains("out.h5 exists (use --force to overwrite)"),
-            "{msg}"
-        );
+        assert!(msg.contains("out.h5 exists (use --force to overwrite)"), "{msg}");
         assert_eq!(std::fs::read(&final_path).unwrap(), b"old");
         assert!(!dir.path().join("out.h5.partial").exists());
 
@@ -1133,37 +923,15 @@ mod tests {
 
         let mut w = RunWriter::create(&p, &prov(), &x, &y, false).unwrap();
         let short = vec![0.0; NX * NY - 1];
-        let snap = Snapshot {
-            index: 0,
-            time: 0.0,
-            cycle: 0,
-            fields: vec![FieldData {
-                name: "density",
-                unit: "kg/m^3",
-                centring: Centring::Cell,
-                data: &short,
-            }],
-        };
+        let snap =
+            Snapshot { index: 0, time: 0.0, cycle: 0, fields: vec![FieldData { name: "density", unit: "kg/m^3", centring: Centring::Cell, data: &short }] };
         let err = w.write_snapshot(&snap, &diag_upto(1)).unwrap_err();
-        assert!(
-            matches!(err, OutputError::InvalidSnapshot { index: 0, .. }),
-            "{err}"
-        );
+        assert!(matches!(err, OutputError::InvalidSnapshot { index: 0, .. }), "{err}");
         assert!(err.to_string().contains("expected 2 x 3 = 6"), "{err}");
         write_snap(&mut w, 0, &diag_upto(1));
         // Index 0 again is refused before touching the file.
         let ok = cell(0.0);
-        let snap = Snapshot {
-            index: 0,
-            time: 0.0,
-            cycle: 0,
-            fields: vec![FieldData {
-                name: "density",
-                unit: "kg/m^3",
-                centring: Centring::Cell,
-                data: &ok,
-            }],
-        };
+        let snap = Snapshot { index: 0, time: 0.0, cycle: 0, fields: vec![FieldData { name: "density", unit: "kg/m^3", centring: Centring::Cell, data: &ok }] };
         assert!(w.write_snapshot(&snap, &diag_upto(1)).is_err());
         // The file is still fine.
         let out = w.finish(&summary(), &diag_upto(1)).unwrap();
@@ -1190,18 +958,8 @@ mod tests {
         let d = f.dataset("fields/000011/density").unwrap();
         assert!(!d.is_chunked());
         assert_eq!(d.read_f64().unwrap(), cell(1100.0));
-        assert_eq!(
-            f.dataset("fields/000005/vx").unwrap().read_f64().unwrap(),
-            node(500.0)
-        );
-        assert_eq!(
-            f.dataset("diagnostics/dt")
-                .unwrap()
-                .read_f64()
-                .unwrap()
-                .len(),
-            12
-        );
+        assert_eq!(f.dataset("fields/000005/vx").unwrap().read_f64().unwrap(), node(500.0));
+        assert_eq!(f.dataset("diagnostics/dt").unwrap().read_f64().unwrap().len(), 12);
     }
 
     #[test]
@@ -1218,22 +976,11 @@ mod tests {
         let live = 10 * samples_per_snapshot * 10 * 8; // 10 series of 8-byte values
         let size = std::fs::metadata(w.partial_path()).unwrap().len() as usize;
         // Without reuse the dead copies alone would be 4.5x the live series.
-        assert!(
-            size < 3 * live,
-            "file {size} bytes for {live} bytes of diagnostics"
-        );
-        let out = w
-            .finish(&summary(), &diag_upto(10 * samples_per_snapshot))
-            .unwrap();
+        assert!(size < 3 * live, "file {size} bytes for {live} bytes of diagnostics");
+        let out = w.finish(&summary(), &diag_upto(10 * samples_per_snapshot)).unwrap();
         let f = File::open(&out).unwrap();
-        assert_eq!(
-            f.dataset("diagnostics/mass").unwrap().read_f64().unwrap(),
-            diag_upto(10 * samples_per_snapshot).mass
-        );
-        assert_eq!(
-            f.dataset("fields/000009/vx").unwrap().read_f64().unwrap(),
-            node(900.0)
-        );
+        assert_eq!(f.dataset("diagnostics/mass").unwrap().read_f64().unwrap(), diag_upto(10 * samples_per_snapshot).mass);
+        assert_eq!(f.dataset("fields/000009/vx").unwrap().read_f64().unwrap(), node(900.0));
     }
 
     #[test]
@@ -1249,21 +996,9 @@ mod tests {
         let shorter = diag_upto(2);
         let out = w.finish(&summary(), &shorter).unwrap();
         let f = File::open(&out).unwrap();
-        assert_eq!(
-            f.dataset("diagnostics/mass").unwrap().read_f64().unwrap(),
-            shorter.mass
-        );
-        assert_eq!(
-            f.dataset("diagnostics/cycle").unwrap().read_u64().unwrap(),
-            shorter.cycle
-        );
-        assert_eq!(
-            attr_str(
-                &f.dataset("diagnostics/mass").unwrap().attrs().unwrap(),
-                "units"
-            ),
-            "kg/m"
-        );
+        assert_eq!(f.dataset("diagnostics/mass").unwrap().read_f64().unwrap(), shorter.mass);
+        assert_eq!(f.dataset("diagnostics/cycle").unwrap().read_u64().unwrap(), shorter.cycle);
+        assert_eq!(attr_str(&f.dataset("diagnostics/mass").unwrap().attrs().unwrap(), "units"), "kg/m");
     }
 
     #[test]
@@ -1286,31 +1021,13 @@ mod tests {
         let mut buf = vec![0.0f64; (NX + 1) * (NY + 1)];
         vx.read_into(&mut buf).unwrap();
         assert_eq!(buf, node(0.0));
-        assert_eq!(
-            ds.attribute("units").unwrap().read_string().unwrap(),
-            "kg/m^3"
-        );
+        assert_eq!(ds.attribute("units").unwrap().read_string().unwrap(), "kg/m^3");
         // Root attributes (dense storage: more than 8 of them).
         let root = f.root_group().unwrap();
-        assert_eq!(
-            root.attribute("complete")
-                .unwrap()
-                .read_scalar::<i64>()
-                .unwrap(),
-            1
-        );
-        assert_eq!(
-            root.attribute("wall_seconds")
-                .unwrap()
-                .read_scalar::<f64>()
-                .unwrap(),
-            1.5
-        );
+        assert_eq!(root.attribute("complete").unwrap().read_scalar::<i64>().unwrap(), 1);
+        assert_eq!(root.attribute("wall_seconds").unwrap().read_scalar::<f64>().unwrap(), 1.5);
         let g = f.group("/fields/000001").unwrap();
-        assert_eq!(
-            g.attribute("time").unwrap().read_scalar::<f64>().unwrap(),
-            1e-6
-        );
+        assert_eq!(g.attribute("time").unwrap().read_scalar::<f64>().unwrap(), 1e-6);
         let t = f.dataset("/diagnostics/time").unwrap();
         let mut tb = vec![0.0f64; 2];
         t.read_into(&mut tb).unwrap();

@@ -42,22 +42,11 @@ const UNIFORM_RTOL: f64 = 1e-9;
 ///
 /// The text is written to a temporary file beside `xmf_path` and renamed over
 /// it, so a reader never sees a half-written descriptor.
-pub fn write_xdmf(
-    xmf_path: &Path,
-    h5_file_name: &str,
-    x_nodes: &[f64],
-    y_nodes: &[f64],
-    snapshots: &[SnapshotEntry],
-) -> std::io::Result<()> {
+pub fn write_xdmf(xmf_path: &Path, h5_file_name: &str, x_nodes: &[f64], y_nodes: &[f64], snapshots: &[SnapshotEntry]) -> std::io::Result<()> {
     let text = xdmf_text(h5_file_name, x_nodes, y_nodes, snapshots)?;
     let mut tmp_name = xmf_path
         .file_name()
-        .ok_or_else(|| {
-            std::io::Error::new(
-                std::io::ErrorKind::InvalidInput,
-                format!("XDMF path {} has no file name", xmf_path.display()),
-            )
-        })?
+        .ok_or_else(|| std::io::Error::new(std::io::ErrorKind::InvalidInput, format!("XDMF path {} has no file name", xmf_path.display())))?
         .to_os_string();
     tmp_name.push(".tmp");
     let tmp_path = xmf_path.with_file_name(tmp_name);
@@ -71,20 +60,11 @@ pub fn write_xdmf(
 
 /// Builds the XDMF document text (see [`write_xdmf`]); exposed for tests and
 /// for callers that want the text without touching the file system.
-pub fn xdmf_text(
-    h5_file_name: &str,
-    x_nodes: &[f64],
-    y_nodes: &[f64],
-    snapshots: &[SnapshotEntry],
-) -> std::io::Result<String> {
+pub fn xdmf_text(h5_file_name: &str, x_nodes: &[f64], y_nodes: &[f64], snapshots: &[SnapshotEntry]) -> std::io::Result<String> {
     if x_nodes.len() < 2 || y_nodes.len() < 2 {
         return Err(std::io::Error::new(
             std::io::ErrorKind::InvalidInput,
-            format!(
-                "XDMF for {h5_file_name}: grid needs at least 2 nodes per axis (got {} x {})",
-                x_nodes.len(),
-                y_nodes.len()
-            ),
+            format!("XDMF for {h5_file_name}: grid needs at least 2 nodes per axis (got {} x {})", x_nodes.len(), y_nodes.len()),
         ));
     }
     let nx = x_nodes.len() - 1;
@@ -100,19 +80,12 @@ pub fn xdmf_text(
     s.push_str("<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n");
     s.push_str("<Xdmf Version=\"3.0\" xmlns:xi=\"http://www.w3.org/2001/XInclude\">\n");
     s.push_str("  <Domain>\n");
-    s.push_str(
-        "    <Grid Name=\"mesoshock\" GridType=\"Collection\" CollectionType=\"Temporal\">\n",
-    );
+    s.push_str("    <Grid Name=\"mesoshock\" GridType=\"Collection\" CollectionType=\"Temporal\">\n");
     for (index, time, fields) in snapshots {
         let _ = writeln!(s, "      <Grid Name=\"{index:06}\" GridType=\"Uniform\">");
         let _ = writeln!(s, "        <Time Value=\"{}\"/>", num(*time));
         if uniform {
-            let _ = writeln!(
-                s,
-                "        <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"2 {} {}\"/>",
-                ny + 1,
-                nx + 1
-            );
+            let _ = writeln!(s, "        <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"2 {} {}\"/>", ny + 1, nx + 1);
             s.push_str("        <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n");
             let _ = writeln!(
                 s,
@@ -131,12 +104,7 @@ pub fn xdmf_text(
             s.push_str("        </Geometry>\n");
         } else {
             let dz = (x_nodes[nx] - x_nodes[0]) / nx as f64;
-            let _ = writeln!(
-                s,
-                "        <Topology TopologyType=\"3DRectMesh\" Dimensions=\"2 {} {}\"/>",
-                ny + 1,
-                nx + 1
-            );
+            let _ = writeln!(s, "        <Topology TopologyType=\"3DRectMesh\" Dimensions=\"2 {} {}\"/>", ny + 1, nx + 1);
             s.push_str("        <Geometry GeometryType=\"VXVYVZ\">\n");
             let _ = writeln!(
                 s,
@@ -161,10 +129,7 @@ pub fn xdmf_text(
                 continue;
             }
             let name = xml_escape(name);
-            let _ = writeln!(
-                s,
-                "        <Attribute Name=\"{name}\" AttributeType=\"Scalar\" Center=\"Cell\">"
-            );
+            let _ = writeln!(s, "        <Attribute Name=\"{name}\" AttributeType=\"Scalar\" Center=\"Cell\">");
             let _ = writeln!(
                 s,
                 "          <DataItem Dimensions=\"1 {ny} {nx}\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">{h5}:/fields/{index:06}/{name}</DataItem>"
@@ -184,9 +149,7 @@ fn is_uniform(nodes: &[f64]) -> bool {
     let n = nodes.len() - 1;
     let mean = (nodes[n] - nodes[0]) / n as f64;
     let tol = UNIFORM_RTOL * mean.abs();
-    nodes
-        .windows(2)
-        .all(|w| ((w[1] - w[0]) - mean).abs() <= tol)
+    nodes.windows(2).all(|w| ((w[1] - w[0]) - mean).abs() <= tol)
 }
 
 /// Formats a number in round-trip exponent notation (`1.5e-6`), which XDMF
@@ -216,11 +179,7 @@ mod tests {
     use super::*;
 
     fn fields() -> Vec<(String, Centring)> {
-        vec![
-            ("density".to_string(), Centring::Cell),
-            ("pressure".to_string(), Centring::Cell),
-            ("vx".to_string(), Centring::Node),
-        ]
+        vec![("density".to_string(), Centring::Cell), ("pressure".to_string(), Centring::Cell), ("vx".to_string(), Centring::Node)]
     }
 
     #[test]
@@ -232,11 +191,7 @@ mod tests {
         let t = xdmf_text("run.h5", &x, &y, &snaps).unwrap();
         assert!(t.contains("<Xdmf Version=\"3.0\""));
         assert!(t.contains("CollectionType=\"Temporal\""));
-        assert_eq!(
-            t.matches("TopologyType=\"3DCoRectMesh\" Dimensions=\"2 3 4\"")
-                .count(),
-            2
-        );
+        assert_eq!(t.matches("TopologyType=\"3DCoRectMesh\" Dimensions=\"2 3 4\"").count(), 2);
         assert!(t.contains("GeometryType=\"ORIGIN_DXDYDZ\""));
         assert!(t.contains(">0e0 -1e0 1e0</DataItem>"), "{t}");
         // DxDyDz in z, y, x order, with dz = dx.
@@ -267,14 +222,7 @@ mod tests {
     fn writes_file_atomically() {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("run.xmf");
-        write_xdmf(
-            &p,
-            "run.h5",
-            &[0.0, 1.0],
-            &[0.0, 1.0],
-            &[(0, 0.0, fields())],
-        )
-        .unwrap();
+        write_xdmf(&p, "run.h5", &[0.0, 1.0], &[0.0, 1.0], &[(0, 0.0, fields())]).unwrap();
         let t = std::fs::read_to_string(&p).unwrap();
         assert!(t.contains("run.h5:/fields/000000/density"));
         assert!(!dir.path().join("run.xmf.tmp").exists());

@@ -84,14 +84,10 @@ impl EpsAlpha {
     /// α_0 = 1 is a non-porous material (α stays 1; α_x must then be 1).
     pub fn new(alpha0: f64, eps_e: f64, kappa: f64, alpha_x: f64, chi: f64) -> Result<Self, String> {
         if !(alpha0.is_finite() && alpha0 >= 1.0) {
-            return Err(format!(
-                "alpha0 (ALPHA0) = {alpha0}: must be a finite number >= 1 (alpha0 = 1/(1 - porosity))"
-            ));
+            return Err(format!("alpha0 (ALPHA0) = {alpha0}: must be a finite number >= 1 (alpha0 = 1/(1 - porosity))"));
         }
         if !(eps_e.is_finite() && eps_e <= 0.0) {
-            return Err(format!(
-                "eps_e (EPSE0) = {eps_e}: must be a finite number <= 0 (volumetric strain is negative in compression)"
-            ));
+            return Err(format!("eps_e (EPSE0) = {eps_e}: must be a finite number <= 0 (volumetric strain is negative in compression)"));
         }
         if !(kappa.is_finite() && kappa > 0.0) {
             return Err(format!("kappa (KAPPA) = {kappa}: must be a finite number > 0"));
@@ -175,10 +171,7 @@ impl EpsAlpha {
         let d = self.alpha0 - 1.0;
         let a = 1.0 - self.chi;
         let em1 = u.exp_m1();
-        (d / a)
-            * (0.5 * u
-                - d / (2.0 * d + a) * (d * em1 / self.alpha0).ln_1p()
-                - a / (2.0 * (a + 2.0 * d)) * (-a * em1 / (2.0 - a)).ln_1p())
+        (d / a) * (0.5 * u - d / (2.0 * d + a) * (d * em1 / self.alpha0).ln_1p() - a / (2.0 * (a + 2.0 * d)) * (-a * em1 / (2.0 - a)).ln_1p())
     }
 
     fn elastic_dg_du(&self, u: f64) -> f64 {
@@ -327,11 +320,7 @@ impl EpsAlpha {
         }
         let alpha = alpha.clamp(1.0, self.alpha0);
         let es = self.strain_on_curve(alpha);
-        if loading && eps_v <= es + ON_CURVE * (1.0 + es.abs()) {
-            self.plastic_slope(alpha)
-        } else {
-            self.elastic_slope(alpha)
-        }
+        if loading && eps_v <= es + ON_CURVE * (1.0 + es.abs()) { self.plastic_slope(alpha) } else { self.elastic_slope(alpha) }
     }
 
     /// One history-robust step (PHYSICS.md §3.4): the new α after the volumetric
@@ -497,8 +486,7 @@ mod tests {
     fn slopes_are_derivatives_of_the_master_curve() {
         for m in [dunite_matrix(1.06), EpsAlpha::new(2.0, -0.05, 0.7, 1.3, 0.6).unwrap()] {
             let dv = m.derived();
-            let pts =
-                [0.5 * m.eps_e, m.eps_e + 0.5 * (dv.eps_x - m.eps_e), 0.5 * (dv.eps_x + dv.eps_c), dv.eps_c - 0.1];
+            let pts = [0.5 * m.eps_e, m.eps_e + 0.5 * (dv.eps_x - m.eps_e), 0.5 * (dv.eps_x + dv.eps_c), dv.eps_c - 0.1];
             for e in pts {
                 let h = if e > m.eps_e { 1e-2 * m.eps_e.abs() } else { 1e-6 };
                 let num = (m.alpha_of_strain(e + h) - m.alpha_of_strain(e - h)) / (2.0 * h);
@@ -618,12 +606,9 @@ mod tests {
 
     #[test]
     fn large_step_equals_many_small_steps() {
-        for m in [
-            dunite_matrix(1.0),
-            dunite_matrix(1.06),
-            EpsAlpha::new(2.0, -1e-3, 0.98, 1.2, 0.5).unwrap(),
-            EpsAlpha::new(2.0, -0.02, 0.6, 1.0, 0.3).unwrap(),
-        ] {
+        for m in
+            [dunite_matrix(1.0), dunite_matrix(1.06), EpsAlpha::new(2.0, -1e-3, 0.98, 1.2, 0.5).unwrap(), EpsAlpha::new(2.0, -0.02, 0.6, 1.0, 0.3).unwrap()]
+        {
             for (a0, e0) in [(m.alpha0, 0.0), (m.alpha_of_strain(-0.3), -0.3), (m.alpha_of_strain(-0.3), -0.1)] {
                 for big in [-0.5, -0.05, -1.2] {
                     let one = m.update(a0, e0, big);

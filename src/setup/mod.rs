@@ -3,7 +3,7 @@
 
 use crate::bvals::Boundaries;
 use crate::config::{EosSpec, Scene, StateSpec};
-use crate::eos::{EquationOfState, Eos, IdealGas, MieGruneisen, StiffenedGas, Tillotson, tillotson::TillotsonParams};
+use crate::eos::{Eos, EquationOfState, IdealGas, MieGruneisen, StiffenedGas, Tillotson, tillotson::TillotsonParams};
 use crate::grid::Grid;
 use crate::hydro::materials::MaterialState;
 use crate::hydro::{Direction, Params, Solver};
@@ -272,10 +272,19 @@ pub fn describe(scene: &Scene, file: &str) -> String {
     let b = &scene.boundary;
     let _ = writeln!(o, "boundaries x_low {:?}, x_high {:?}, y_low {:?}, y_high {:?}", b.x_low.0, b.x_high.0, b.y_low.0, b.y_high.0);
     let _ = writeln!(o, "regions    {} over the background, {} energy deposit(s)", scene.initial.regions.len(), scene.initial.energy_deposits.len());
-    let est = if dt.is_finite() && dt > 0.0 { format!("≈ {:.0} cycles at this rate", (scene.time.end / dt).ceil()) } else { "no finite CFL limit in the initial state".into() };
-    let _ = writeln!(o, "time       end {:.4e} s, CFL {}, growth ≤ {}×; initial stable Δt {:.4e} s (cell {:?}), {est}", scene.time.end, scene.time.cfl, scene.time.growth, dt, cell);
+    let est = if dt.is_finite() && dt > 0.0 {
+        format!("≈ {:.0} cycles at this rate", (scene.time.end / dt).ceil())
+    } else {
+        "no finite CFL limit in the initial state".into()
+    };
+    let _ = writeln!(
+        o,
+        "time       end {:.4e} s, CFL {}, growth ≤ {}×; initial stable Δt {:.4e} s (cell {:?}), {est}",
+        scene.time.end, scene.time.cfl, scene.time.growth, dt, cell
+    );
     let times = crate::run::output_times(scene);
-    let _ = writeln!(o, "output     {} snapshots (t = 0 … {:.4e} s), diagnostics every {} cycle(s)", times.len(), scene.time.end, scene.output.diagnostics_every);
+    let _ =
+        writeln!(o, "output     {} snapshots (t = 0 … {:.4e} s), diagnostics every {} cycle(s)", times.len(), scene.time.end, scene.output.diagnostics_every);
     let bpc = solver.state.bytes_per_cell();
     let _ = writeln!(o, "memory     ≈ {:.1} MB of state ({:.0} bytes per cell)", bpc * g.cells() as f64 / 1e6, bpc);
     let names: Vec<&str> = solver.stages().iter().map(|s| s.name()).collect();

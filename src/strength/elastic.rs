@@ -137,11 +137,7 @@ pub fn radial_return(trial: Deviator, y: f64, g: f64) -> ReturnResult {
         let yy = trial.yy * f;
         let xy = trial.xy * f;
         let plastic_strain = if g > 0.0 { (root_j2 - y) / (2.0 * g) } else { 0.0 };
-        ReturnResult {
-            stress: Deviator { xx, yy, xy, zz: -(xx + yy) },
-            plastic_strain,
-            yielded: true,
-        }
+        ReturnResult { stress: Deviator { xx, yy, xy, zz: -(xx + yy) }, plastic_strain, yielded: true }
     } else {
         ReturnResult { stress: trial, plastic_strain: 0.0, yielded: false }
     }
@@ -221,18 +217,10 @@ mod tests {
         let r = radial_return(trial, y, g);
         let dep = |a: f64, b: f64| (a - b) / (2.0 * g);
         let s = r.stress;
-        let w = s.xx * dep(trial.xx, s.xx)
-            + s.yy * dep(trial.yy, s.yy)
-            + s.zz * dep(trial.zz, s.zz)
-            + 2.0 * s.xy * dep(trial.xy, s.xy);
+        let w = s.xx * dep(trial.xx, s.xx) + s.yy * dep(trial.yy, s.yy) + s.zz * dep(trial.zz, s.zz) + 2.0 * s.xy * dep(trial.xy, s.xy);
         assert!((w - plastic_work(y, r.plastic_strain)).abs() < 1e-9 * w);
         // and Δε_p is the √J₂ magnitude of the plastic strain tensor
-        let d = Deviator {
-            xx: dep(trial.xx, s.xx),
-            yy: dep(trial.yy, s.yy),
-            xy: dep(trial.xy, s.xy),
-            zz: dep(trial.zz, s.zz),
-        };
+        let d = Deviator { xx: dep(trial.xx, s.xx), yy: dep(trial.yy, s.yy), xy: dep(trial.xy, s.xy), zz: dep(trial.zz, s.zz) };
         assert!((d.j2().sqrt() - r.plastic_strain).abs() < 1e-9 * r.plastic_strain);
     }
 }

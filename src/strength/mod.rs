@@ -34,14 +34,8 @@ mod rock;
 mod softening;
 
 pub use damage::{damage_increment, fracture_strain};
-pub use elastic::{
-    deviatoric_power, plastic_work, radial_return, shear_modulus, trial_stress, Deviator,
-    ReturnResult,
-};
-pub use rock::{
-    damaged_tension_cutoff, damaged_yield, intact_tension_cutoff, intact_yield,
-    tension_cutoff, yield_strength,
-};
+pub use elastic::{Deviator, ReturnResult, deviatoric_power, plastic_work, radial_return, shear_modulus, trial_stress};
+pub use rock::{damaged_tension_cutoff, damaged_yield, intact_tension_cutoff, intact_yield, tension_cutoff, yield_strength};
 pub use softening::{melt_temperature, softening_factor};
 
 /// √3: the factor between the √J₂ strength used here and the von Mises strength.
@@ -182,40 +176,23 @@ impl StrengthParams {
             }
         }
         let non_negative = |name: &str, v: f64, what: &str| {
-            if v < 0.0 {
-                Err(format!("{name}: value {v} must be ≥ 0 ({what})"))
-            } else {
-                Ok(())
-            }
+            if v < 0.0 { Err(format!("{name}: value {v} must be ≥ 0 ({what})")) } else { Ok(()) }
         };
         let positive = |name: &str, v: f64, what: &str| {
-            if v <= 0.0 {
-                Err(format!("{name}: value {v} must be > 0 ({what})"))
-            } else {
-                Ok(())
-            }
+            if v <= 0.0 { Err(format!("{name}: value {v} must be > 0 ({what})")) } else { Ok(()) }
         };
         if !(self.poisson > 0.0 && self.poisson < 0.5) {
-            return Err(format!(
-                "poisson: value {} must be in the open interval (0, 0.5)",
-                self.poisson
-            ));
+            return Err(format!("poisson: value {} must be in the open interval (0, 0.5)", self.poisson));
         }
         non_negative("cohesion", self.cohesion, "intact cohesion Y0, Pa")?;
         non_negative("friction", self.friction, "intact friction coefficient")?;
         non_negative("damaged_cohesion", self.damaged_cohesion, "damaged cohesion Yd0, Pa")?;
         non_negative("damaged_friction", self.damaged_friction, "damaged friction coefficient")?;
         if self.strength_limit < self.cohesion {
-            return Err(format!(
-                "strength_limit: value {} must be ≥ cohesion ({}), Pa",
-                self.strength_limit, self.cohesion
-            ));
+            return Err(format!("strength_limit: value {} must be ≥ cohesion ({}), Pa", self.strength_limit, self.cohesion));
         }
         if self.damaged_limit < self.damaged_cohesion {
-            return Err(format!(
-                "damaged_limit: value {} must be ≥ damaged_cohesion ({}), Pa",
-                self.damaged_limit, self.damaged_cohesion
-            ));
+            return Err(format!("damaged_limit: value {} must be ≥ damaged_cohesion ({}), Pa", self.damaged_limit, self.damaged_cohesion));
         }
         positive("melt_temperature", self.melt_temperature, "melt temperature at P = 0, K")?;
         positive("simon_a", self.simon_a, "Simon constant a, Pa")?;

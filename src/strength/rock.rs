@@ -50,9 +50,7 @@ pub fn damaged_yield(p: f64, params: &StrengthParams) -> f64 {
 /// Y_d given the already computed Y_i (avoids evaluating Lundborg twice).
 #[inline]
 fn damaged_below(p: f64, y_intact: f64, params: &StrengthParams) -> f64 {
-    let drucker = (params.damaged_cohesion + params.damaged_friction * p)
-        .min(params.damaged_limit)
-        .max(0.0);
+    let drucker = (params.damaged_cohesion + params.damaged_friction * p).min(params.damaged_limit).max(0.0);
     drucker.min(y_intact)
 }
 

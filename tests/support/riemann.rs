@@ -107,21 +107,13 @@ fn wave_curve(p: f64, s: &GasState) -> (f64, f64) {
         let ratio = (pb / pk).max(0.0);
         let z = (g - 1.0) / (2.0 * g);
         let f = 2.0 * c / (g - 1.0) * (ratio.powf(z) - 1.0);
-        let df = if ratio > 0.0 {
-            ratio.powf(-(g + 1.0) / (2.0 * g)) / (s.rho * c)
-        } else {
-            f64::INFINITY
-        };
+        let df = if ratio > 0.0 { ratio.powf(-(g + 1.0) / (2.0 * g)) / (s.rho * c) } else { f64::INFINITY };
         (f, df)
     }
 }
 
 fn validate(s: &GasState, side: &str) -> Result<(), String> {
-    let finite = s.rho.is_finite()
-        && s.u.is_finite()
-        && s.p.is_finite()
-        && s.gamma.is_finite()
-        && s.p_inf.is_finite();
+    let finite = s.rho.is_finite() && s.u.is_finite() && s.p.is_finite() && s.gamma.is_finite() && s.p_inf.is_finite();
     if !finite {
         return Err(format!("{side} state has non-finite entries: {s:?}"));
     }
@@ -243,11 +235,7 @@ impl RiemannSolution {
             } else {
                 hi = p;
             }
-            let mut p_new = if dg.is_finite() && dg > 0.0 {
-                p - gv / dg
-            } else {
-                f64::NAN
-            };
+            let mut p_new = if dg.is_finite() && dg > 0.0 { p - gv / dg } else { f64::NAN };
             // A step below the resolution of p (p_new == p) means convergence;
             // otherwise a step leaving the open bracket is replaced by bisection.
             if !((p_new > lo && p_new < hi) || p_new == p) {
@@ -259,21 +247,14 @@ impl RiemannSolution {
                 break;
             }
             if iterations >= max_iter {
-                return Err(format!(
-                    "star-pressure iteration did not converge in {max_iter} iterations (p = {p:e})"
-                ));
+                return Err(format!("star-pressure iteration did not converge in {max_iter} iterations (p = {p:e})"));
             }
         }
         Self::build(left, right, p, iterations)
     }
 
     /// Construct the full wave structure from the converged star pressure.
-    fn build(
-        left: GasState,
-        right: GasState,
-        p_star: f64,
-        iterations: usize,
-    ) -> Result<Self, String> {
+    fn build(left: GasState, right: GasState, p_star: f64, iterations: usize) -> Result<Self, String> {
         let (fl, _) = wave_curve(p_star, &left);
         let (fr, _) = wave_curve(p_star, &right);
         let u_star = 0.5 * (left.u + right.u) + 0.5 * (fr - fl);
@@ -331,18 +312,7 @@ impl RiemannSolution {
             c_star_right,
             iterations,
         };
-        let all_finite = [
-            p_star,
-            u_star,
-            rho_star_left,
-            rho_star_right,
-            left_head,
-            left_tail,
-            right_head,
-            right_tail,
-        ]
-        .iter()
-        .all(|v| v.is_finite());
+        let all_finite = [p_star, u_star, rho_star_left, rho_star_right, left_head, left_tail, right_head, right_tail].iter().all(|v| v.is_finite());
         if !all_finite {
             return Err(format!("non-finite star state: {sol:?}"));
         }
@@ -361,11 +331,7 @@ impl RiemannSolution {
         if xi <= self.u_star {
             let s = &self.left;
             if self.left_is_shock {
-                if xi < self.left_head {
-                    mk(s.rho, s.u, s.p, s, true)
-                } else {
-                    mk(self.rho_star_left, self.u_star, self.p_star, s, true)
-                }
+                if xi < self.left_head { mk(s.rho, s.u, s.p, s, true) } else { mk(self.rho_star_left, self.u_star, self.p_star, s, true) }
             } else if xi < self.left_head {
                 mk(s.rho, s.u, s.p, s, true)
             } else if xi >= self.left_tail {
@@ -384,11 +350,7 @@ impl RiemannSolution {
         } else {
             let s = &self.right;
             if self.right_is_shock {
-                if xi > self.right_head {
-                    mk(s.rho, s.u, s.p, s, false)
-                } else {
-                    mk(self.rho_star_right, self.u_star, self.p_star, s, false)
-                }
+                if xi > self.right_head { mk(s.rho, s.u, s.p, s, false) } else { mk(self.rho_star_right, self.u_star, self.p_star, s, false) }
             } else if xi > self.right_head {
                 mk(s.rho, s.u, s.p, s, false)
             } else if xi <= self.right_tail {
@@ -449,18 +411,8 @@ impl RiemannSolution {
         if t > 0.0 {
             self.sample((x - x0) / t)
         } else {
-            let (s, left_material) = if x <= x0 {
-                (&self.left, true)
-            } else {
-                (&self.right, false)
-            };
-            Sample {
-                rho: s.rho,
-                u: s.u,
-                p: s.p,
-                e: s.internal_energy(),
-                left_material,
-            }
+            let (s, left_material) = if x <= x0 { (&self.left, true) } else { (&self.right, false) };
+            Sample { rho: s.rho, u: s.u, p: s.p, e: s.internal_energy(), left_material }
         }
     }
 }
@@ -475,18 +427,8 @@ pub const SUBSAMPLES_PER_CELL: usize = 64;
 /// integrated exactly and jumps never fall inside a sub-sample), and every
 /// piece is averaged with `SUBSAMPLES_PER_CELL` midpoint sub-samples (only the
 /// smooth rarefaction fans carry any quadrature error, O((dx/64)^2)).
-pub fn cell_averaged_density(
-    sol: &RiemannSolution,
-    x0: f64,
-    t: f64,
-    cell_left_edges: &[f64],
-    dx: f64,
-) -> Vec<f64> {
-    let breaks: Vec<f64> = if t > 0.0 {
-        sol.breakpoint_speeds().iter().map(|s| x0 + s * t).collect()
-    } else {
-        vec![x0]
-    };
+pub fn cell_averaged_density(sol: &RiemannSolution, x0: f64, t: f64, cell_left_edges: &[f64], dx: f64) -> Vec<f64> {
+    let breaks: Vec<f64> = if t > 0.0 { sol.breakpoint_speeds().iter().map(|s| x0 + s * t).collect() } else { vec![x0] };
     let n = SUBSAMPLES_PER_CELL;
     let mut edges: Vec<f64> = Vec::with_capacity(breaks.len() + 2);
     cell_left_edges

@@ -83,9 +83,7 @@ impl Grid {
                 return Err(BuildError { reason: format!("grid {name} nodes must be positive and finite, got {x}") });
             }
             if let Some(w) = v.windows(2).find(|w| !(w[1] > w[0])) {
-                return Err(BuildError {
-                    reason: format!("grid {name} nodes must increase strictly, got {} then {}", w[0], w[1]),
-                });
+                return Err(BuildError { reason: format!("grid {name} nodes must increase strictly, got {} then {}", w[0], w[1]) });
             }
         }
         Ok(Grid { rho, temp })

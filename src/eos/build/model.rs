@@ -174,11 +174,7 @@ fn basis(eta: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
 }
 
 fn check_positive(name: &str, v: f64) -> Result<(), BuildError> {
-    if v.is_finite() && v > 0.0 {
-        Ok(())
-    } else {
-        Err(BuildError::new(format!("{name} must be a positive finite number, got {v}")))
-    }
+    if v.is_finite() && v > 0.0 { Ok(()) } else { Err(BuildError::new(format!("{name} must be a positive finite number, got {v}"))) }
 }
 
 impl SolidModel {
@@ -224,10 +220,7 @@ impl SolidModel {
             let eta = i as f64 / 100.0;
             let g = 1.0 + (3.0 * p.gamma0 - 2.0) * eta + (1.0 - 2.0 * p.gamma0) * eta * eta;
             if !(g > 0.0) {
-                return Err(BuildError::new(format!(
-                    "gamma0 = {} makes the expanded-state Grueneisen parameter non-positive at rho/rho0 = {eta}",
-                    p.gamma0
-                )));
+                return Err(BuildError::new(format!("gamma0 = {} makes the expanded-state Grueneisen parameter non-positive at rho/rho0 = {eta}", p.gamma0)));
             }
         }
         if let Some(tr) = &p.transition {
@@ -380,10 +373,7 @@ impl SolidModel {
         }
         let f = residual(self, r00, b)?;
         if !(f[0].abs() < 1e-10 && f[1].abs() < 1e-10 && r00 > p.rho0) {
-            return Err(BuildError::new(format!(
-                "could not match the reference state: residuals {:e}, {:e}, rho00 = {r00}",
-                f[0], f[1]
-            )));
+            return Err(BuildError::new(format!("could not match the reference state: residuals {:e}, {:e}, rho00 = {r00}", f[0], f[1])));
         }
         Ok(())
     }
@@ -413,12 +403,10 @@ impl SolidModel {
         let n_atoms = self.params.atoms_per_kg() * self.rho00; // 1/m³
         let z = self.params.mean_z;
         let pi = std::f64::consts::PI;
-        self.c32 =
-            (3.0 * pi * pi).powf(2.0 / 3.0) * HBAR * HBAR / (5.0 * ELECTRON_MASS) * (z * n_atoms).powf(5.0 / 3.0);
+        self.c32 = (3.0 * pi * pi).powf(2.0 / 3.0) * HBAR * HBAR / (5.0 * ELECTRON_MASS) * (z * n_atoms).powf(5.0 / 3.0);
         // Thomas–Fermi–Dirac exponent (Thompson & Lauson 1972 eq. 3.6), written with the
         // Bohr radius: C₃₃ = (18 Z^{1/3}/5 + 11/(12π²Z)^{1/3}) / (3.6 π a₀ (2n)^{1/3}).
-        self.c33 =
-            (3.6 * z.cbrt() + 11.0 / (12.0 * pi * pi * z).cbrt()) / (3.6 * pi * BOHR_RADIUS * (2.0 * n_atoms).cbrt());
+        self.c33 = (3.6 * z.cbrt() + 11.0 / (12.0 * pi * pi * z).cbrt()) / (3.6 * pi * BOHR_RADIUS * (2.0 * n_atoms).cbrt());
 
         let (x1, dx1, d2x1) = self.tf_term(1.0);
         let (f1, g1, h1) = basis(1.0);
@@ -450,13 +438,7 @@ impl SolidModel {
             let (f2, g2, h2) = basis(eta2);
             let ch = solve3([f2, g2, h2], [x2 - tr.pressure, dx2 - tr.dp_deta, d2x2 - tr.d2p_deta2])
                 .ok_or_else(|| BuildError::new("singular system for the high-pressure cold curve"))?;
-            self.transition = Some(Transition {
-                eta1,
-                eta2,
-                pressure: tr.pressure,
-                e1,
-                high: TfBranch { c: ch, eta_from: eta2, e_from: e2 },
-            });
+            self.transition = Some(Transition { eta1, eta2, pressure: tr.pressure, e1, high: TfBranch { c: ch, eta_from: eta2, e_from: e2 } });
         }
         Ok(())
     }
@@ -516,11 +498,7 @@ impl SolidModel {
         match &self.transition {
             Some(t) if eta > t.eta1 => {
                 if eta <= t.eta2 {
-                    Cold {
-                        p: t.pressure,
-                        dp_drho: 0.0,
-                        e: t.e1 + t.pressure * (eta - t.eta1) / (self.rho00 * eta * t.eta1),
-                    }
+                    Cold { p: t.pressure, dp_drho: 0.0, e: t.e1 + t.pressure * (eta - t.eta1) / (self.rho00 * eta * t.eta1) }
                 } else {
                     self.cold_on(&t.high, eta)
                 }
@@ -545,8 +523,7 @@ impl SolidModel {
             let gi = p.gamma_inf;
             let g = p.gamma0 * x + gi * (1.0 - x) * (1.0 - x);
             let dgr = gi * (1.0 - x * x);
-            let theta =
-                p.theta0 * (p.gamma0 * (1.0 - x) + gi * (eta.ln() - 2.0 * (1.0 - x) + 0.5 * (1.0 - x * x))).exp();
+            let theta = p.theta0 * (p.gamma0 * (1.0 - x) + gi * (eta.ln() - 2.0 * (1.0 - x) + 0.5 * (1.0 - x * x))).exp();
             (g, dgr, theta)
         }
     }
@@ -579,21 +556,7 @@ impl SolidModel {
         let dp_drho = c.dp_drho + dgr * th.e + g * g * (th.e - t.max(0.0) * th.cv);
         let cs2 = c.dp_drho + (dgr + g * g) * th.e;
         let cs = if cs2 > SOUND_SPEED_FLOOR * SOUND_SPEED_FLOOR { cs2.sqrt() } else { SOUND_SPEED_FLOOR };
-        ThermoState {
-            p,
-            e: c.e + th.e,
-            s: th.s,
-            f: c.e + th.f,
-            cs,
-            cs2,
-            cv: th.cv,
-            dp_dt,
-            dp_drho,
-            gamma: g,
-            theta,
-            p_cold: c.p,
-            e_cold: c.e,
-        }
+        ThermoState { p, e: c.e + th.e, s: th.s, f: c.e + th.f, cs, cs2, cv: th.cv, dp_dt, dp_drho, gamma: g, theta, p_cold: c.p, e_cold: c.e }
     }
 
     /// The principal Hugoniot state at density `rho` > ρ₀: the temperature that solves
@@ -629,14 +592,7 @@ impl SolidModel {
         let s = self.state(rho, t);
         let dp = s.p - p.p0;
         let dv = v0 - v;
-        Some(HugoniotPoint {
-            rho,
-            t,
-            p: s.p,
-            e: s.e,
-            up: (dp * dv).max(0.0).sqrt(),
-            us: v0 * (dp / dv).max(0.0).sqrt(),
-        })
+        Some(HugoniotPoint { rho, t, p: s.p, e: s.e, up: (dp * dv).max(0.0).sqrt(), us: v0 * (dp / dv).max(0.0).sqrt() })
     }
 }
 
@@ -733,9 +689,7 @@ mod tests {
         // adiabatic sound speed from P along an isentrope.
         for m in models() {
             let p = m.params().clone();
-            for &(rho, t) in
-                &[(0.7 * p.rho0, 500.0), (1.1 * p.rho0, 300.0), (1.3 * p.rho0, 2000.0), (5.0 * p.rho0, 1e4)]
-            {
+            for &(rho, t) in &[(0.7 * p.rho0, 500.0), (1.1 * p.rho0, 300.0), (1.3 * p.rho0, 2000.0), (5.0 * p.rho0, 1e4)] {
                 let s = m.state(rho, t);
                 let h = rho * 1e-6;
                 let dfdr = (m.state(rho + h, t).f - m.state(rho - h, t).f) / (2.0 * h);

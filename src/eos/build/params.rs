@@ -126,13 +126,7 @@ pub fn dunite() -> SolidParams {
         mean_z: 70.0 / 7.0,
         cohesive_energy: 1.4e7,
         expansion_exponent: 1.7,
-        transition: Some(PhaseTransition {
-            rho_start: 4650.0,
-            rho_end: 4900.0,
-            pressure: 66.0e9,
-            dp_deta: 3.5e11,
-            d2p_deta2: 1.3e12,
-        }),
+        transition: Some(PhaseTransition { rho_start: 4650.0, rho_end: 4900.0, pressure: 66.0e9, dp_deta: 3.5e11, d2p_deta2: 1.3e12 }),
         melt_temperature: Some(2163.0),
     }
 }
@@ -165,13 +159,7 @@ pub fn serpentine() -> SolidParams {
         mean_z: 140.0 / 18.0,
         cohesive_energy: 2.5e7,
         expansion_exponent: 1.7,
-        transition: Some(PhaseTransition {
-            rho_start: 3777.8,
-            rho_end: 4151.6,
-            pressure: 42.5e9,
-            dp_deta: 4.3627e11,
-            d2p_deta2: 2.0e11,
-        }),
+        transition: Some(PhaseTransition { rho_start: 3777.8, rho_end: 4151.6, pressure: 42.5e9, dp_deta: 4.3627e11, d2p_deta2: 2.0e11 }),
         melt_temperature: Some(2171.0),
     }
 }

@@ -25,22 +25,14 @@ use crate::eos::table::{Quantity, TableData, TableError, TableErrorKind};
 pub fn parse(text: &str, source: &str) -> Result<Located, TableError> {
     let lines: Vec<&str> = text.lines().collect();
     if lines.is_empty() || !lines[0].trim_start().starts_with("#ANTAB") {
-        return Err(TableError::new(
-            source,
-            Some("line 1".into()),
-            TableErrorKind::Format,
-            "first line is not `#ANTAB`",
-        ));
+        return Err(TableError::new(source, Some("line 1".into()), TableErrorKind::Format, "first line is not `#ANTAB`"));
     }
     if lines.len() < 4 {
         return Err(TableError::new(
             source,
             Some(format!("line {}", lines.len())),
             TableErrorKind::Truncated,
-            format!(
-                "truncated: the file has {} lines, an ANTAB table has 3 header lines and then the data",
-                lines.len()
-            ),
+            format!("truncated: the file has {} lines, an ANTAB table has 3 header lines and then the data", lines.len()),
         ));
     }
     let description: Vec<String> = lines[1..3]
@@ -68,12 +60,8 @@ pub fn parse(text: &str, source: &str) -> Result<Located, TableError> {
     }
     let nt = count(&toks[0], source, "nTem")?;
     let nd = count(&toks[1], source, "nDen")?;
-    let expected = nt
-        .checked_mul(nd)
-        .and_then(|n| n.checked_mul(3))
-        .and_then(|n| n.checked_add(5 + nt + nd))
-        .filter(|&n| n < 2_000_000_000)
-        .ok_or_else(|| {
+    let expected =
+        nt.checked_mul(nd).and_then(|n| n.checked_mul(3)).and_then(|n| n.checked_add(5 + nt + nd)).filter(|&n| n < 2_000_000_000).ok_or_else(|| {
             TableError::new(
                 source,
                 Some(format!("line {}, column {}", toks[0].line, toks[0].col)),

@@ -54,8 +54,7 @@ pub fn write_table(data: &TableData, path: &Path, format: TableFormat) -> Result
 }
 
 pub(crate) fn write_text(path: &Path, text: &str) -> Result<(), TableError> {
-    std::fs::write(path, text)
-        .map_err(|e| TableError::new(&file_name(path), None, TableErrorKind::Io, format!("cannot write: {e}")))
+    std::fs::write(path, text).map_err(|e| TableError::new(&file_name(path), None, TableErrorKind::Io, format!("cannot write: {e}")))
 }
 
 /// A table with a map from array entries back to file positions.
@@ -103,8 +102,7 @@ pub fn file_name(path: &Path) -> String {
 }
 
 pub(crate) fn read_text(path: &Path) -> Result<String, TableError> {
-    let bytes = std::fs::read(path)
-        .map_err(|e| TableError::new(&file_name(path), None, TableErrorKind::Io, format!("cannot read: {e}")))?;
+    let bytes = std::fs::read(path).map_err(|e| TableError::new(&file_name(path), None, TableErrorKind::Io, format!("cannot read: {e}")))?;
     Ok(match String::from_utf8(bytes) {
         Ok(s) => s,
         Err(e) => String::from_utf8_lossy(e.as_bytes()).into_owned(),

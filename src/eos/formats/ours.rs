@@ -118,12 +118,7 @@ pub fn parse(text: &str, source: &str) -> Result<Located, TableError> {
     match version {
         Some(v) if v == VERSION.to_string() => {}
         Some(v) => {
-            return Err(err(
-                source,
-                1,
-                TableErrorKind::Format,
-                format!("unsupported {MAGIC} version {v:?} (this code reads {VERSION})"),
-            ));
+            return Err(err(source, 1, TableErrorKind::Format, format!("unsupported {MAGIC} version {v:?} (this code reads {VERSION})")));
         }
         None => return Err(err(source, 1, TableErrorKind::Format, format!("first line is not `{MAGIC} {VERSION}`"))),
     }
@@ -152,12 +147,7 @@ pub fn parse(text: &str, source: &str) -> Result<Located, TableError> {
         };
         let (k, v) = (k.trim(), v.trim());
         let Some(slot) = KEYS.iter().position(|&x| x == k) else {
-            return Err(err(
-                source,
-                ln,
-                TableErrorKind::Format,
-                format!("unknown key `{k}`, expected one of {}", KEYS.join(", ")),
-            ));
+            return Err(err(source, ln, TableErrorKind::Format, format!("unknown key `{k}`, expected one of {}", KEYS.join(", "))));
         };
         if vals[slot].is_some() {
             return Err(err(source, ln, TableErrorKind::Format, format!("key `{k}` given twice")));
@@ -165,9 +155,7 @@ pub fn parse(text: &str, source: &str) -> Result<Located, TableError> {
         vals[slot] = Some((v.to_string(), ln));
     }
     let get = |slot: usize| -> Result<(String, usize), TableError> {
-        vals[slot].clone().ok_or_else(|| {
-            err(source, i.min(lines.len()).max(1), TableErrorKind::Format, format!("missing key `{}`", KEYS[slot]))
-        })
+        vals[slot].clone().ok_or_else(|| err(source, i.min(lines.len()).max(1), TableErrorKind::Format, format!("missing key `{}`", KEYS[slot])))
     };
     let (units, uln) = get(0)?;
     if units != "SI" {
@@ -201,13 +189,8 @@ pub fn parse(text: &str, source: &str) -> Result<Located, TableError> {
     };
     // sections
     let n = nr * nt;
-    let mut expected: Vec<(&str, Quantity, usize)> = vec![
-        ("rho", Quantity::Rho, nr),
-        ("temp", Quantity::Temp, nt),
-        ("p", Quantity::Pressure, n),
-        ("e", Quantity::Energy, n),
-        ("cs", Quantity::Sound, n),
-    ];
+    let mut expected: Vec<(&str, Quantity, usize)> =
+        vec![("rho", Quantity::Rho, nr), ("temp", Quantity::Temp, nt), ("p", Quantity::Pressure, n), ("e", Quantity::Energy, n), ("cs", Quantity::Sound, n)];
     if has_s {
         expected.push(("s", Quantity::Entropy, n));
     }
@@ -220,20 +203,10 @@ pub fn parse(text: &str, source: &str) -> Result<Located, TableError> {
         match lines.get(i) {
             Some(l) if l.trim() == want => {}
             Some(l) => {
-                return Err(err(
-                    source,
-                    i + 1,
-                    TableErrorKind::Format,
-                    format!("expected section `{want}`, found {:?}", l.trim()),
-                ));
+                return Err(err(source, i + 1, TableErrorKind::Format, format!("expected section `{want}`, found {:?}", l.trim())));
             }
             None => {
-                return Err(err(
-                    source,
-                    lines.len(),
-                    TableErrorKind::Truncated,
-                    format!("truncated: the file ends before section `{want}`"),
-                ));
+                return Err(err(source, lines.len(), TableErrorKind::Truncated, format!("truncated: the file ends before section `{want}`")));
             }
         }
         let header_line = i + 1;
@@ -249,21 +222,14 @@ pub fn parse(text: &str, source: &str) -> Result<Located, TableError> {
                         source,
                         Some(format!("line {}, column {}", t.line, t.col)),
                         TableErrorKind::Count,
-                        format!(
-                            "wrong counts: section `{want}` (line {header_line}) should hold {len} values; {:?} is one too many",
-                            t.text
-                        ),
+                        format!("wrong counts: section `{want}` (line {header_line}) should hold {len} values; {:?} is one too many", t.text),
                     ));
                 }
             }
             i += 1;
         }
         if a.len() < *len {
-            let (kind, what) = if i >= lines.len() {
-                (TableErrorKind::Truncated, "truncated")
-            } else {
-                (TableErrorKind::Count, "wrong counts")
-            };
+            let (kind, what) = if i >= lines.len() { (TableErrorKind::Truncated, "truncated") } else { (TableErrorKind::Count, "wrong counts") };
             return Err(err(
                 source,
                 i.min(lines.len()).max(1),
@@ -280,12 +246,7 @@ pub fn parse(text: &str, source: &str) -> Result<Located, TableError> {
             return Err(err(source, i + 1, TableErrorKind::Format, format!("expected `[end]`, found {:?}", l.trim())));
         }
         None => {
-            return Err(err(
-                source,
-                lines.len(),
-                TableErrorKind::Truncated,
-                "truncated: the file ends without `[end]`",
-            ));
+            return Err(err(source, lines.len(), TableErrorKind::Truncated, "truncated: the file ends without `[end]`"));
         }
     }
     if let Some(k) = (i + 1..lines.len()).find(|&k| !lines[k].trim().is_empty()) {
@@ -296,8 +257,7 @@ pub fn parse(text: &str, source: &str) -> Result<Located, TableError> {
         map.add_span(q, f, start, 1, len);
     }
     let mut it = arrays.into_iter();
-    let (rho, temp, p, e, cs) =
-        (it.next().unwrap(), it.next().unwrap(), it.next().unwrap(), it.next().unwrap(), it.next().unwrap());
+    let (rho, temp, p, e, cs) = (it.next().unwrap(), it.next().unwrap(), it.next().unwrap(), it.next().unwrap(), it.next().unwrap());
     let s = it.next();
     Ok(Located { data: TableData { description, rho, temp, p, e, cs, s, t_ref, rho_ref, p_ref }, map })
 }

@@ -136,11 +136,7 @@ fn parse_file<'a>(text: &'a str, source: &str) -> Result<SesFile<'a>, TableError
                 Some(t) => format!("line {}, column {} (end of record {name})", t.line, t.col),
                 None => format!("line {}", r.header_line),
             };
-            let kind = if std::ptr::eq(r, records.last().unwrap()) {
-                TableErrorKind::Truncated
-            } else {
-                TableErrorKind::Count
-            };
+            let kind = if std::ptr::eq(r, records.last().unwrap()) { TableErrorKind::Truncated } else { TableErrorKind::Count };
             return Err(TableError::new(
                 source,
                 Some(pos),
@@ -177,12 +173,7 @@ fn parse_file<'a>(text: &'a str, source: &str) -> Result<SesFile<'a>, TableError
     };
     let r = records.swap_remove(idx301);
     if r.values.len() < 2 {
-        return Err(TableError::new(
-            source,
-            Some(format!("line {}", r.header_line)),
-            TableErrorKind::Count,
-            "record 301 has fewer than 2 words (ND, NT)",
-        ));
+        return Err(TableError::new(source, Some(format!("line {}", r.header_line)), TableErrorKind::Count, "record 301 has fewer than 2 words (ND, NT)"));
     }
     let nd = count(&r.tokens[0], source, "ND")?;
     let nt = count(&r.tokens[1], source, "NT")?;
@@ -248,12 +239,7 @@ pub fn parse_pair(std_text: &str, std_name: &str, ext: Option<(&str, &str)>) -> 
         ));
     }
     let Some(r201) = &s.r201 else {
-        return Err(TableError::new(
-            std_name,
-            None,
-            TableErrorKind::Format,
-            "no `RECORD TYPE = 201` (reference density and temperature)",
-        ));
+        return Err(TableError::new(std_name, None, TableErrorKind::Format, "no `RECORD TYPE = 201` (reference density and temperature)"));
     };
     let (nd, nt) = (s.nd, s.nt);
     let n = nd * nt;
@@ -525,8 +511,7 @@ pub fn ext_to_string(data: &TableData) -> Option<String> {
 pub fn write_sesame_ext(data: &TableData, path: &Path) -> Result<(), TableError> {
     let name = super::file_name(path);
     crate::eos::table::validate_structure(data, &name, &crate::eos::table::no_locator)?;
-    let text = ext_to_string(data).ok_or_else(|| {
-        TableError::new(&name, None, TableErrorKind::Format, "an EXT table needs the entropy, which this table lacks")
-    })?;
+    let text =
+        ext_to_string(data).ok_or_else(|| TableError::new(&name, None, TableErrorKind::Format, "an EXT table needs the entropy, which this table lacks"))?;
     super::write_text(path, &text)
 }
