@@ -174,6 +174,22 @@ impl Stage {
     }
 }
 
+/// Stages `accelerate` and `flux_calc`, shared by both Lagrangian steps: node
+/// velocities from the corner forces (with the deviatoric stress `dev` where the
+/// scene has strength), wall conditions and node halos, the face volume fluxes, and
+/// the anti-hourglass work when that stage runs.
+fn advance_nodes(g: &Grid, bc: &Boundaries, dt: f64, hourglass: bool, dev: Option<(&[f64], &[f64], &[f64])>, s: &mut State, ws: &mut Workspace) {
+    let kh = hourglass.then(|| (&ws.kh_x[..], &ws.kh_y[..]));
+    accelerate::accelerate_deviatoric(g, dt, &s.density0, &s.pressure, &s.viscosity, kh, dev, &s.xvel0, &s.yvel0, &mut s.xvel1, &mut s.yvel1);
+    bc.enforce_walls(g, &mut s.xvel1, &mut s.yvel1);
+    bc.fill_nodes(g, &mut s.xvel1, Component::X);
+    bc.fill_nodes(g, &mut s.yvel1, Component::Y);
+    flux_calc::flux_calc(g, dt, &s.xvel0, &s.yvel0, &s.xvel1, &s.yvel1, &mut ws.vol_flux_x, &mut ws.vol_flux_y);
+    if hourglass {
+        hourglass::hourglass_work(g, dt, &ws.kh_x, &ws.kh_y, &s.xvel0, &s.yvel0, &s.xvel1, &s.yvel1, &mut ws.hg_work);
+    }
+}
+
 /// The stages a cycle with these parameters runs: only what the scene needs.
 /// Single-material scenes without void skip all interface work.
 pub fn stage_list(params: &Params, mats: Option<&MaterialState>) -> Vec<Stage> {
@@ -416,15 +432,7 @@ impl Solver {
             bc.fill_cells(&g, &mut s.soundspeed);
             hourglass::hourglass_modes(&g, p.hourglass, &s.density0, &s.soundspeed, &s.xvel0, &s.yvel0, &mut ws.kh_x, &mut ws.kh_y);
         }
-        let kh = hourglass.then(|| (&ws.kh_x[..], &ws.kh_y[..]));
-        accelerate::accelerate(&g, dt, &s.density0, &s.pressure, &s.viscosity, kh, &s.xvel0, &s.yvel0, &mut s.xvel1, &mut s.yvel1);
-        bc.enforce_walls(&g, &mut s.xvel1, &mut s.yvel1);
-        bc.fill_nodes(&g, &mut s.xvel1, Component::X);
-        bc.fill_nodes(&g, &mut s.yvel1, Component::Y);
-        flux_calc::flux_calc(&g, dt, &s.xvel0, &s.yvel0, &s.xvel1, &s.yvel1, &mut ws.vol_flux_x, &mut ws.vol_flux_y);
-        if hourglass {
-            hourglass::hourglass_work(&g, dt, &ws.kh_x, &ws.kh_y, &s.xvel0, &s.yvel0, &s.xvel1, &s.yvel1, &mut ws.hg_work);
-        }
+        advance_nodes(&g, &bc, dt, hourglass, None, s, ws);
         let work = hourglass.then_some(&ws.hg_work[..]);
         pdv::pdv_correct(&g, &s.density0, &s.energy0, &s.pressure, &s.viscosity, &ws.vol_flux_x, &ws.vol_flux_y, work, &mut s.density1, &mut s.energy1);
         bc.fill_cells(&g, &mut s.density1);
@@ -442,17 +450,12 @@ impl Solver {
         let bc = self.bc;
         let ws = &mut self.ws;
         let mats = self.materials.as_mut().expect("multi-material step");
-        let vol = g.cell_volume();
-        let st = g.stride();
         let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
 
         // Predictor: half-step volume change from u⁰.
         {
             let (u, v) = (&s.xvel0, &s.yvel0);
-            kernel::par_fill(&g, &mut ws.cell_a, all.0, all.1, |k, _, _| {
-                let (ll, lr, ul, ur) = (k, k + 1, k + st, k + st + 1);
-                0.5 * dt * (0.5 * g.dy * ((u[lr] + u[ur]) - (u[ll] + u[ul])) + 0.5 * g.dx * ((v[ul] + v[ur]) - (v[ll] + v[lr])))
-            });
+            kernel::par_fill(&g, &mut ws.cell_a, all.0, all.1, |k, _, _| pdv::predicted_volume_change(&g, dt, u, v, k));
         }
         mats.mixed_pdv(&g, &ws.cell_a, &s.viscosity, None, &s.density0);
         let t_eos = std::time::Instant::now();
@@ -465,16 +468,8 @@ impl Solver {
         if hourglass {
             hourglass::hourglass_modes(&g, p.hourglass, &s.density0, &s.soundspeed, &s.xvel0, &s.yvel0, &mut ws.kh_x, &mut ws.kh_y);
         }
-        let kh = hourglass.then(|| (&ws.kh_x[..], &ws.kh_y[..]));
         let dev = mats.stress.as_ref().map(|t| (&t.sxx[..], &t.syy[..], &t.sxy[..]));
-        accelerate::accelerate_deviatoric(&g, dt, &s.density0, &s.pressure, &s.viscosity, kh, dev, &s.xvel0, &s.yvel0, &mut s.xvel1, &mut s.yvel1);
-        bc.enforce_walls(&g, &mut s.xvel1, &mut s.yvel1);
-        bc.fill_nodes(&g, &mut s.xvel1, Component::X);
-        bc.fill_nodes(&g, &mut s.yvel1, Component::Y);
-        flux_calc::flux_calc(&g, dt, &s.xvel0, &s.yvel0, &s.xvel1, &s.yvel1, &mut ws.vol_flux_x, &mut ws.vol_flux_y);
-        if hourglass {
-            hourglass::hourglass_work(&g, dt, &ws.kh_x, &ws.kh_y, &s.xvel0, &s.yvel0, &s.xvel1, &s.yvel1, &mut ws.hg_work);
-        }
+        advance_nodes(&g, &bc, dt, hourglass, dev, s, ws);
         if let Some(t) = mats.stress.as_ref() {
             t.work(&g, dt, &s.xvel0, &s.yvel0, &s.xvel1, &s.yvel1, &mut ws.heat);
             if hourglass {
@@ -484,7 +479,7 @@ impl Solver {
         }
         {
             let (fx, fy) = (&ws.vol_flux_x, &ws.vol_flux_y);
-            kernel::par_fill(&g, &mut ws.cell_a, all.0, all.1, |k, _, _| (fx[k + 1] - fx[k]) + (fy[k + st] - fy[k]));
+            kernel::par_fill(&g, &mut ws.cell_a, all.0, all.1, |k, _, _| pdv::flux_volume_change(&g, fx, fy, k));
         }
         let work = if mats.stress.is_some() { Some(&ws.heat[..]) } else { hourglass.then_some(&ws.hg_work[..]) };
         mats.mixed_pdv(&g, &ws.cell_a, &s.viscosity, work, &s.density0);
@@ -495,7 +490,6 @@ impl Solver {
         if mats.any_porous() {
             mats.compaction(&g);
         }
-        let _ = vol;
         mats.means_level1(&g, &mut s.density1, &mut s.energy1);
         for a in mats.vf1.iter_mut().chain(mats.rho1.iter_mut()).chain(mats.e1.iter_mut()) {
             bc.fill_cells(&g, a);
