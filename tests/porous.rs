@@ -25,7 +25,12 @@ fn hugoniot_symmetric(v: f64, phi: f64, alpha_x: f64) -> (f64, f64, f64, f64, f6
     (f("up"), f("us"), f("pressure"), f("density"), f("distension"))
 }
 
-fn porous_column(v: f64, phi: f64, alpha_x: f64, strength: bool) -> String {
+/// A 1D-like column of porous dunite moving at −u_p onto a rigid wall at x = 0: the
+/// frame of a piston pushing into the target at u_p. The shocked material is at rest
+/// on the grid, so only the front moves through it (in the frame of a symmetric
+/// impact the flyer's shock would stand almost still on the grid, with all of the
+/// flyer streaming through it).
+fn porous_column(up: f64, phi: f64, alpha_x: f64, strength: bool) -> String {
     let st = if strength { "strength = { preset = \"matrix\" }" } else { "" };
     format!(
         r#"
@@ -35,13 +40,8 @@ size = [0.008, 2e-5]
 [time]
 end = 1.0
 [boundary]
-x_low = "outflow"
+x_low = "free_slip"
 x_high = "outflow"
-[[materials]]
-name = "flyer"
-eos = {{ type = "table", table = "dunite" }}
-porosity = {{ porosity = {phi}, kappa = 0.98, eps_e = -1e-5, alpha_x = {alpha_x} }}
-{st}
 [[materials]]
 name = "target"
 eos = {{ type = "table", table = "dunite" }}
@@ -50,50 +50,45 @@ porosity = {{ porosity = {phi}, kappa = 0.98, eps_e = -1e-5, alpha_x = {alpha_x}
 [initial.background]
 material = "target"
 pressure = 1.0e5
-[[initial.regions]]
-half_plane = {{ normal = [1.0, 0.0], offset = 0.002 }}
-state = {{ material = "flyer", pressure = 1.0e5, velocity = [{v}, 0.0] }}
-"#
+velocity = [{v}, 0.0]
+"#,
+        v = -up
     )
 }
 
-/// Shocked state of the target in a symmetric porous impact: (u_p, U_s, P, α).
-fn measure(v: f64, phi: f64, alpha_x: f64, strength: bool, us_guess: f64) -> (f64, f64, f64, f64) {
-    let mut s = solver(&porous_column(v, phi, alpha_x, strength));
+/// Shocked state behind a porous piston shock, in the frame of the target at rest:
+/// (u_p, U_s, P, α). `us_guess` (the Hugoniot's U_s) only sets when to measure.
+fn measure(up: f64, phi: f64, alpha_x: f64, strength: bool, us_guess: f64) -> (f64, f64, f64, f64) {
+    let mut s = solver(&porous_column(up, phi, alpha_x, strength));
     let g = s.state.grid.clone();
     let alpha0 = 1.0 / (1.0 - phi);
-    // Shock front: the first cell (from the right) of the target whose distension has
-    // dropped halfway to the shocked value.
+    let grid_speed = us_guess - up; // of the front on the grid
+    // The front: the last cell from the wall whose distension has dropped halfway.
     let front = |s: &Solver, a_sh: f64| {
         let m = s.materials.as_ref().unwrap();
-        (0..g.nx as isize).rev().find(|&i| m.vf0[1][g.c(i, 0)] > 0.5 && m.alpha0[1][g.c(i, 0)] < 0.5 * (alpha0 + a_sh)).map(|i| g.xc(i)).unwrap_or(f64::NAN)
+        (0..g.nx as isize).rev().find(|&i| m.alpha0[0][g.c(i, 0)] < 0.5 * (alpha0 + a_sh)).map(|i| g.xc(i) + 0.5 * g.dx).unwrap_or(f64::NAN)
     };
-    // Run until the shock has gone ~3.5 mm, then measure over the next 1 mm.
-    let t1 = 3.5e-3 / us_guess;
-    let t2 = 4.5e-3 / us_guess;
+    let (t1, t2) = (3.0e-3 / grid_speed, 5.0e-3 / grid_speed);
     s.run_until(t1).unwrap();
-    let m = s.materials.as_ref().unwrap();
-    let x_c = 0.002 + 0.5 * v * t1;
-    let a_mid = m.alpha0[1][g.c(((x_c + 0.5 * (0.002 + us_guess * t1 - x_c)) / g.dx) as isize, 0)];
+    let a_mid = s.materials.as_ref().unwrap().alpha0[0][g.c((1.5e-3 / g.dx) as isize, 0)];
     let f1 = front(&s, a_mid);
     s.run_until(t2).unwrap();
     let f2 = front(&s, a_mid);
-    let us = (f2 - f1) / (t2 - t1);
+    let us = (f2 - f1) / (t2 - t1) + up;
     let p = s.pressure();
     let m = s.materials.as_ref().unwrap();
-    let (x_c, x_s) = (0.002 + 0.5 * v * t2, f2);
-    let (mut ps, mut us_p, mut al, mut n) = (0.0, 0.0, 0.0, 0.0);
+    let (mut ps, mut u, mut al, mut n) = (0.0, 0.0, 0.0, 0.0);
     for i in 0..g.nx as isize {
         let x = g.xc(i);
-        let k = g.c(i, 0);
-        if x > x_c + 0.3 * (x_s - x_c) && x < x_c + 0.8 * (x_s - x_c) && m.vf0[1][k] > 0.99 {
+        if x > 0.3 * f2 && x < 0.8 * f2 {
+            let k = g.c(i, 0);
             ps += p[i as usize];
-            us_p += s.state.xvel0[g.n(i, 0)];
-            al += m.alpha0[1][k];
+            u += s.state.xvel0[g.n(i, 0)];
+            al += m.alpha0[0][k];
             n += 1.0;
         }
     }
-    (us_p / n, us, ps / n, al / n)
+    (up + u / n, us, ps / n, al / n)
 }
 
 /// Known gap (work in progress, not in the default suite): the compacted state
@@ -115,8 +110,8 @@ fn porous_shocks_match_the_porous_hugoniot() {
                     continue;
                 }
                 let (up_h, us_h, p_h, _, a_h) = hugoniot_symmetric(v, phi, ax);
-                let (up, us, p, a) = measure(v, phi, ax, false, us_h);
-                let (_, _, p_st, a_st) = measure(v, phi, ax, true, us_h);
+                let (up, us, p, a) = measure(up_h, phi, ax, false, us_h);
+                let (_, _, p_st, a_st) = measure(up_h, phi, ax, true, us_h);
                 let (phi_s, phi_h, phi_st) = (1.0 - 1.0 / a, 1.0 - 1.0 / a_h, 1.0 - 1.0 / a_st);
                 eprintln!(
                     "{v:5} {phi:.1} {ax:.2} | {up:7.1} {up_h:7.1} | {us:7.0} {us_h:7.0} | {:7.3} {:7.3} | {phi_s:.3} {phi_h:.3} | {:.3} GPa, {phi_st:.3}",

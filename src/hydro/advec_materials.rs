@@ -191,24 +191,33 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
     let (ir, jr2) = spans(dir, (0, na - 1), (0, nc - 1));
     for m in 0..mats.count() {
         let [t0, t1, t2, t3, t4] = &mut mats.tmp;
-        if mats.porosity[m].is_some() {
-            // Distension and volumetric strain move with the material's volume, at
-            // donor values: a volume-weighted mean, so α stays within [1, α0].
-            let (vf, fv, a, ev) = (&mats.vf1[m], &mats.vflux[di][m], &mats.alpha1[m], &mats.epsv1[m]);
+        let porous = mats.porosity[m].is_some();
+        if porous {
+            // Distension and volumetric strain move with the material at donor values,
+            // in the forms that mix exactly: the solid volume fraction 1/α by volume
+            // (it conserves the matrix volume, so α stays within [1, α0]), and the
+            // reference density W = ρ e^{ε_v} by volume. For a Lagrangian parcel W is
+            // its initial bulk density ρ00, so mixing parcels of one ρ00 keeps
+            // ε_v = ln(ρ00/ρ) consistent with the advected density; mixing ε_v itself
+            // would not, and the matrix behind a shock would keep a spurious solid
+            // compression. A mixture of two states on the (concave) master curve lies
+            // on its less compacted side; `EpsAlpha::update` returns it to the curve
+            // at the next compression.
+            let (vf, fv, a, ev, rho) = (&mats.vf1[m], &mats.vflux[di][m], &mats.alpha1[m], &mats.epsv1[m], &mats.rho1[m]);
             let donor = |f: usize| if fv[f] > 0.0 { f - du } else { f };
+            let w = |k: usize| rho[k] * ev[k].exp();
             par_fill_n(g, [&mut *t3, &mut *t4], ir, jr2, |k, _, _| {
                 let v_pre = vf[k] * pre[k];
                 let v = v_pre + fv[k] - fv[k + du];
                 if v <= 0.0 {
-                    return [a[k], ev[k]];
+                    return [a[k], w(k)];
                 }
                 let (din, dout) = (donor(k), donor(k + du));
-                let alpha = (a[k] * v_pre + fv[k] * a[din] - fv[k + du] * a[dout]) / v;
-                let eps = (ev[k] * v_pre + fv[k] * ev[din] - fv[k + du] * ev[dout]) / v;
-                [alpha.max(1.0), eps]
+                let solid = (v_pre / a[k] + fv[k] / a[din] - fv[k + du] / a[dout]) / v;
+                let w_new = (w(k) * v_pre + fv[k] * w(din) - fv[k + du] * w(dout)) / v;
+                [(1.0 / solid).max(1.0), w_new]
             });
             std::mem::swap(&mut mats.alpha1[m], t3);
-            std::mem::swap(&mut mats.epsv1[m], t4);
         }
         {
             let (vf, rho, e) = (&mats.vf1[m], &mats.rho1[m], &mats.e1[m]);
@@ -231,6 +240,13 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
         std::mem::swap(&mut mats.vf1[m], t0);
         std::mem::swap(&mut mats.rho1[m], t1);
         std::mem::swap(&mut mats.e1[m], t2);
+        if porous {
+            let [_, _, _, t3, t4] = &mut mats.tmp;
+            let (rho, ev_old) = (&mats.rho1[m], &mats.epsv1[m]);
+            let w = &*t4;
+            par_fill(g, t3, ir, jr2, |k, _, _| if rho[k] > 0.0 && w[k] > 0.0 { (w[k] / rho[k]).ln() } else { ev_old[k] });
+            std::mem::swap(&mut mats.epsv1[m], t3);
+        }
     }
     mats.means_level1(g, rho_cell, e_cell);
 }

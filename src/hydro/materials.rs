@@ -62,10 +62,12 @@ pub struct MaterialState {
     pub relax_iterations: u32,
     /// ε–α compaction model of each material (None: non-porous).
     pub porosity: Vec<Option<EpsAlpha>>,
-    /// Distension α = ρ_s/ρ and volumetric strain ε_v of porous materials at both
-    /// levels (empty arrays for non-porous materials).
+    /// Distension α = ρ_s/ρ of porous materials at both levels (empty arrays for
+    /// non-porous materials).
     pub alpha0: Vec<Vec<f64>>,
     pub alpha1: Vec<Vec<f64>>,
+    /// Volumetric strain ε_v = ln(V/V₀) ≤ 0 in compression (dimensionless) of porous
+    /// materials at both levels, the history variable of the ε–α model.
     pub epsv0: Vec<Vec<f64>>,
     pub epsv1: Vec<Vec<f64>>,
     /// Cell deviatoric stress, damage and plastic strain, when a material has strength.
@@ -306,9 +308,10 @@ impl MaterialState {
 
     /// Stage `compaction` (ε–α, PHYSICS.md §3.4): each porous material's volumetric
     /// strain this step, Δε_v = ln(ρ⁰/ρ¹) of its bulk density, moves its distension
-    /// along the history-robust ε–α curve; the pressure follows as P = P_s(αρ, e)/α
-    /// and the heat of crushing comes from the P dV work already in e (§3.6). The
-    /// thermal-strain correction of §3.4 (unconfirmed in the papers) is not applied.
+    /// along the history-robust ε–α curve; the pressure follows
+    /// as P = P_s(αρ, e)/α and the heat of crushing comes from the P dV work already
+    /// in e (§3.6). The thermal-strain correction of §3.4 (unconfirmed in the
+    /// papers) is not applied.
     pub fn compaction(&mut self, g: &Grid) {
         let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
         for m in 0..self.count() {

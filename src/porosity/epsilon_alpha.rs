@@ -343,6 +343,11 @@ impl EpsAlpha {
     ///    only, so dε = dα/slope(α) integrates to the strain coordinate Φ(α) (the
     ///    inverse master curve, regimes 2–4): α_new = Φ⁻¹(Φ(α') + Δε_p). For a point
     ///    on the curve that is α_new = α(ε_v + Δε_v) exactly.
+    ///
+    /// A point on the less compacted side of the curve (α above α(ε_v), which only
+    /// the mixing of two loaded parcels in an Eulerian remap produces) goes to the
+    /// curve, α_new = α(ε_v + Δε_v), at its next compression: the curve is the
+    /// envelope of loading states.
     pub fn update(&self, alpha: f64, eps_v: f64, d_eps: f64) -> f64 {
         if !self.porous() {
             return 1.0;
@@ -357,9 +362,13 @@ impl EpsAlpha {
         if !(d_eps < 0.0 && e1 < es) {
             return self.elastic_alpha_after(a, d_eps);
         }
-        let (ah, eh) = if eps_v <= es + ON_CURVE * (1.0 + es.abs()) {
-            (a, eps_v)
-        } else if !self.elastic_active() {
+        if eps_v <= es + ON_CURVE * (1.0 + es.abs()) {
+            // On the curve, or on its less compacted side (a state only mixing can
+            // make, ε_v < ε*(α)): the master curve is the loading envelope, so α
+            // goes to it. For a point on the curve this is Φ⁻¹(Φ(α) + Δε_v).
+            return self.plastic_alpha(&dv, e1).clamp(1.0, a);
+        }
+        let (ah, eh) = if !self.elastic_active() {
             (a, es)
         } else {
             match self.elastic_hit(&dv, a, eps_v, d_eps) {
@@ -626,6 +635,24 @@ mod tests {
         // on the curve, one step lands exactly on the curve
         let m = dunite_matrix(1.06);
         assert!((m.update(m.alpha0, 0.0, -0.5) - m.alpha_of_strain(-0.5)).abs() < 1e-14);
+    }
+
+    #[test]
+    fn a_mixed_state_above_the_curve_returns_to_it_on_compression() {
+        for m in [dunite_matrix(1.0), dunite_matrix(1.06), EpsAlpha::new(2.0, -1e-3, 0.98, 1.2, 0.5).unwrap()] {
+            // Equal volumes of two loaded parcels: solid fractions 1/α and densities
+            // (∝ e^{−ε}) average; the mixture lies on the less compacted side.
+            let (e1, e2) = (-0.1f64, -0.6f64);
+            let (a1, a2) = (m.alpha_of_strain(e1), m.alpha_of_strain(e2));
+            let e_mix = -(0.5 * (-e1).exp() + 0.5 * (-e2).exp()).ln();
+            let a_mix = 1.0 / (0.5 / a1 + 0.5 / a2);
+            assert!(a_mix > m.alpha_of_strain(e_mix), "{a_mix} vs {}", m.alpha_of_strain(e_mix));
+            let a = m.update(a_mix, e_mix, -0.01);
+            assert!((a - m.alpha_of_strain(e_mix - 0.01)).abs() < 1e-12, "{a} vs {}", m.alpha_of_strain(e_mix - 0.01));
+            if m.chi == 1.0 {
+                assert_eq!(m.update(a_mix, e_mix, 0.01), a_mix, "no compaction on unloading");
+            }
+        }
     }
 
     #[test]
