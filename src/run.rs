@@ -97,11 +97,11 @@ fn node_to_cell(s: &Solver, a: &[f64]) -> Vec<f64> {
 }
 
 /// Per-material fields of a multi-material run: (name, unit, values) for volume
-/// fraction, density, specific energy, pressure and temperature of each material
-/// (zero where the material is absent). A cell-mean temperature of a mixed cell
-/// means nothing, so only per-material temperatures are written then.
+/// fraction, density, specific energy, pressure and temperature of each material,
+/// and the porosity 1 − 1/α of porous ones (zero where the material is absent). A
+/// cell-mean temperature of a mixed cell means nothing, so only per-material
+/// temperatures are written then.
 fn material_fields(s: &Solver) -> Vec<(String, &'static str, Vec<f64>)> {
-    use crate::eos::EquationOfState;
     let Some(m) = &s.materials else { return Vec::new() };
     let g = &s.state.grid;
     let mut out = Vec::new();
@@ -120,8 +120,11 @@ fn material_fields(s: &Solver) -> Vec<(String, &'static str, Vec<f64>)> {
         out.push((format!("vfrac_{name}"), "1", g.interior_cells(&m.vf0[n])));
         out.push((format!("density_{name}"), "kg/m^3", pick(&|k| m.rho0[n][k])));
         out.push((format!("internal_energy_{name}"), "J/kg", pick(&|k| m.e0[n][k])));
-        out.push((format!("pressure_{name}"), "Pa", pick(&|k| m.eos[n].pressure_sound(m.rho0[n][k], m.e0[n][k]).0)));
-        out.push((format!("temperature_{name}"), "K", pick(&|k| m.eos[n].temperature(m.rho0[n][k], m.e0[n][k]))));
+        out.push((format!("pressure_{name}"), "Pa", pick(&|k| m.material_pressure(n, k))));
+        out.push((format!("temperature_{name}"), "K", pick(&|k| m.material_temperature(n, k))));
+        if m.porosity[n].is_some() {
+            out.push((format!("porosity_{name}"), "1", pick(&|k| 1.0 - 1.0 / m.distension(n, k))));
+        }
     }
     out
 }

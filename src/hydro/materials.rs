@@ -122,6 +122,23 @@ impl MaterialState {
         self.porosity[m] = Some(model);
     }
 
+    /// Distension α of material `m` in cell `k` (level 0; 1 if non-porous).
+    pub fn distension(&self, m: usize, k: usize) -> f64 {
+        self.alpha0[m].get(k).copied().unwrap_or(1.0)
+    }
+
+    /// Pressure P = P_s(αρ, e)/α (Pa) of material `m` in cell `k` (level 0).
+    pub fn material_pressure(&self, m: usize, k: usize) -> f64 {
+        porous_state(&self.eos[m], self.porosity[m].as_ref(), self.rho0[m][k], self.e0[m][k], self.distension(m, k)).0
+    }
+
+    /// Temperature (K) of material `m` in cell `k` (level 0): that of its solid at
+    /// ρ_s = αρ for a porous material (PHYSICS.md §3.5).
+    pub fn material_temperature(&self, m: usize, k: usize) -> f64 {
+        use crate::eos::EquationOfState;
+        self.eos[m].temperature(self.distension(m, k) * self.rho0[m][k], self.e0[m][k])
+    }
+
     /// Whether any material is porous (the `compaction` stage runs).
     pub fn any_porous(&self) -> bool {
         self.porosity.iter().any(Option::is_some)
