@@ -447,3 +447,70 @@ fn a_strong_disk_in_a_porous_matrix_keeps_its_shape_at_low_speed() {
     assert!(dip_fast < 0.99 && 1.0 - dip_fast > 4.0 * (1.0 - dip_slow), "2 km/s: least aspect {dip_fast} (0.75 km/s: {dip_slow})");
     assert!(aspect_fast < aspect_slow, "2 km/s ends flatter: {aspect_fast} vs {aspect_slow}");
 }
+
+/// A one-material scene with the given material keys (porosity, strength or none).
+fn one_material(extra: &str) -> String {
+    format!(
+        r#"
+[grid]
+cells = [20, 2]
+size = [0.002, 2e-4]
+[time]
+end = 1e-7
+[[materials]]
+name = "rock"
+eos = {{ type = "table", table = "dunite" }}
+{extra}
+[initial.background]
+material = "rock"
+density = 1000.0
+pressure = 1.0e5
+"#
+    )
+}
+
+/// Only the stages some material needs: no strength stage without strength, no
+/// compaction without a porous material.
+#[test]
+fn stage_list_holds_only_what_the_materials_need() {
+    let names = |extra: &str| -> Vec<&'static str> {
+        let text = one_material(extra).replace("density = 1000.0\n", if extra.contains("porosity") { "" } else { "density = 3320.0\n" });
+        solver(&text).stages().iter().map(|s| s.name()).collect()
+    };
+    let hydro = names("");
+    assert!(!hydro.contains(&"strength") && !hydro.contains(&"compaction"), "{hydro:?}");
+    let porous = names("porosity = { porosity = 0.7 }");
+    assert!(porous.contains(&"compaction") && !porous.contains(&"strength"), "{porous:?}");
+    let strong = names("strength = { preset = \"chondrule\" }");
+    assert!(strong.contains(&"strength") && !strong.contains(&"compaction"), "{strong:?}");
+    let both = names("porosity = { porosity = 0.7 }\nstrength = { preset = \"matrix\" }");
+    assert!(both.contains(&"strength") && both.contains(&"compaction"), "{both:?}");
+}
+
+/// Bad porosity or strength parameters: exit code 2 and one line naming the file, the
+/// key and the value, with what is allowed.
+#[test]
+fn bad_compaction_and_strength_parameters_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        ("porosity = { porosity = 1.2 }", vec!["bad.toml", "porosity", "1.2", "[0, 1)"]),
+        ("porosity = { porosity = 0.7, kappa = -1.0 }", vec!["kappa", "-1", "> 0"]),
+        ("porosity = { porosity = 0.7, eps_e = 0.01 }", vec!["eps_e", "0.01"]),
+        ("porosity = { porosity = 0.7, alpha_x = 5.0 }", vec!["alpha_x", "5"]),
+        ("porosity = { porosity = 0.7, chi = 0.0 }", vec!["chi", "(0, 1]"]),
+        ("strength = { preset = \"chondrule\", poisson = 0.6 }", vec!["poisson", "0.6"]),
+        ("strength = { preset = \"granite\" }", vec!["preset", "granite", "chondrule"]),
+        ("strength = { preset = \"matrix\", cohesion = -5.0 }", vec!["cohesion", "-5"]),
+    ];
+    for (extra, want) in cases {
+        let path = dir.path().join("bad.toml");
+        std::fs::write(&path, one_material(extra)).unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_mesoshock")).arg("check").arg(&path).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{extra}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{extra}: one line, got {err}");
+        for w in want {
+            assert!(err.contains(w), "{extra}: `{w}` missing in {err}");
+        }
+    }
+}
