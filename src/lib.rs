@@ -19,3 +19,4 @@ pub mod run;
 pub mod setup;
 pub mod state;
 pub mod strength;
+pub mod tracers;

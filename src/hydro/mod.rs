@@ -150,6 +150,7 @@ pub enum Stage {
     VoidInsertion,
     Compaction,
     Strength,
+    Tracers,
 }
 
 impl Stage {
@@ -170,6 +171,7 @@ impl Stage {
             Stage::Strength => "strength",
             Stage::AdvecMom => "advec_mom",
             Stage::ResetField => "reset_field",
+            Stage::Tracers => "tracers",
         }
     }
 }
@@ -260,6 +262,8 @@ pub struct Solver {
     pub materials: Option<MaterialState>,
     pub bc: Boundaries,
     pub params: Params,
+    /// Lagrangian tracers, when the scene asks for them (stage `tracers`).
+    pub tracers: Option<crate::tracers::Tracers>,
     stages: Vec<Stage>,
     /// Wall time spent in equation-of-state evaluations and in whole cycles (s),
     /// for the profile of where a cycle's time goes.
@@ -286,7 +290,17 @@ impl Solver {
         bc.enforce_walls(&g, &mut state.xvel0, &mut state.yvel0);
         bc.fill_nodes(&g, &mut state.xvel0, Component::X);
         bc.fill_nodes(&g, &mut state.yvel0, Component::Y);
-        Self { state, ws, eos, materials, bc, params, stages, eos_seconds: 0.0, cycle_seconds: 0.0 }
+        Self { state, ws, eos, materials, bc, params, tracers: None, stages, eos_seconds: 0.0, cycle_seconds: 0.0 }
+    }
+
+    /// Adds tracers (they need the per-material state); the `tracers` stage joins
+    /// the cycle after `reset_field`.
+    pub fn set_tracers(&mut self, tracers: crate::tracers::Tracers) {
+        assert!(self.materials.is_some(), "tracers follow materials: the scene runs the per-material path");
+        self.tracers = Some(tracers);
+        if !self.stages.contains(&Stage::Tracers) {
+            self.stages.push(Stage::Tracers);
+        }
     }
 
     /// The stages of a cycle, in order.
@@ -410,8 +424,28 @@ impl Solver {
         });
         self.remap();
         self.reset_field(dt);
+        self.move_tracers(dt);
         let remap_ke_loss = ke_before.map(|k| k - self.totals().kinetic_energy);
         Ok(CycleInfo { dt, limiting_cell: cell, remap_ke_loss })
+    }
+
+    /// Stage `tracers`: after the remap, with the step's node velocities (old ones in
+    /// level 1 after the swap) and face fluxes.
+    fn move_tracers(&mut self, dt: f64) {
+        let (Some(t), Some(m)) = (self.tracers.as_mut(), self.materials.as_ref()) else { return };
+        let s = &self.state;
+        let flow = crate::tracers::Flow {
+            u_old: &s.xvel1,
+            v_old: &s.yvel1,
+            u_new: &s.xvel0,
+            v_new: &s.yvel0,
+            flux_x: &self.ws.vol_flux_x,
+            flux_y: &self.ws.vol_flux_y,
+            material_flux: [&m.vflux[0], &m.vflux[1]],
+            dt,
+            periodic: [self.bc.x_low == crate::config::BoundaryKind::Periodic, self.bc.y_low == crate::config::BoundaryKind::Periodic],
+        };
+        t.advance(&s.grid, &flow, m, s.time);
     }
 
     fn lagrangian_step(&mut self, dt: f64) {

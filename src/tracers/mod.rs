@@ -1,0 +1,203 @@
+//! Lagrangian tracers (METHOD.md §4, PHYSICS.md §6): points that follow the
+//! material they were placed in and record its pressure, temperature and porosity.
+//!
+//! Each tracer is bound to one material. It moves either with the bilinearly
+//! interpolated node velocity (`velocity`, PHYSICS.md §6.1), or with the volume
+//! fluxes of its own material through the faces of its cell (`material`, the
+//! material-flux method of Davison, Collins & Bland 2016, PHYSICS.md §6.2), which
+//! keeps it inside its material where the node velocity of a mixed cell would carry
+//! it out. Peaks are updated every step; histories are sampled by the run loop.
+//!
+//! The tracers are a solver stage (`tracers`, after the remap), present only when
+//! a scene asks for them.
+
+mod motion;
+
+pub use motion::{Flow, Motion};
+
+use crate::grid::Grid;
+use crate::hydro::materials::{F_EPS, MaterialState};
+use rayon::prelude::*;
+
+/// The tracer set, structure of arrays; index = tracer id.
+#[derive(Clone, Debug)]
+pub struct Tracers {
+    pub motion: Motion,
+    /// Position (m).
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    /// Material index the tracer is bound to.
+    pub material: Vec<u16>,
+    /// Plate it started in (index into the scene's plate names; 0 when the scene has
+    /// no plates).
+    pub plate: Vec<u8>,
+    /// Initial position (m).
+    pub x0: Vec<f64>,
+    pub y0: Vec<f64>,
+    /// Mass the tracer stands for (kg per metre of depth): its material's mass in
+    /// the area it was placed for.
+    pub mass: Vec<f64>,
+    /// Initial and current volume (m² per metre of depth): mass over its material's
+    /// current bulk density in the tracer's cell.
+    pub volume0: Vec<f64>,
+    pub volume: Vec<f64>,
+    /// Pressure (Pa), temperature (K) and porosity of the tracer's own material in
+    /// its cell at the last step (NaN while the cell holds none of it).
+    pub pressure: Vec<f64>,
+    pub temperature: Vec<f64>,
+    pub porosity: Vec<f64>,
+    /// Peak pressure (Pa) and temperature (K) over the run, and the model times (s)
+    /// at which they were reached.
+    pub peak_pressure: Vec<f64>,
+    pub peak_pressure_time: Vec<f64>,
+    pub peak_temperature: Vec<f64>,
+    pub peak_temperature_time: Vec<f64>,
+}
+
+impl Tracers {
+    /// One tracer at the centre of every cell (`spacing` None) or on a regular
+    /// lattice of the given spacing (m) starting half a spacing from the domain
+    /// corner, bound to the material with the largest volume fraction at that point's
+    /// cell; none in void. `plate_of(x, y)` names the plate of a starting point.
+    pub fn place(g: &Grid, mats: &MaterialState, spacing: Option<[f64; 2]>, motion: Motion, plate_of: impl Fn(f64, f64) -> u8) -> Self {
+        let [sx, sy] = spacing.unwrap_or([g.dx, g.dy]);
+        let (nx, ny) = (((g.nx as f64 * g.dx) / sx).floor() as usize, ((g.ny as f64 * g.dy) / sy).floor() as usize);
+        let mut t = Tracers::empty(motion);
+        for jj in 0..ny {
+            for ii in 0..nx {
+                let (x, y) = (g.x0 + (ii as f64 + 0.5) * sx, g.y0 + (jj as f64 + 0.5) * sy);
+                let Some(k) = cell_of(g, x, y) else { continue };
+                let Some(m) = dominant_material(mats, k) else { continue };
+                let volume = sx * sy * mats.vf0[m][k];
+                let state = own_state(mats, m, k);
+                t.push(x, y, m as u16, plate_of(x, y), mats.rho0[m][k] * volume, volume, state);
+            }
+        }
+        t
+    }
+
+    fn empty(motion: Motion) -> Self {
+        let v = Vec::new;
+        Tracers {
+            motion,
+            x: v(),
+            y: v(),
+            material: Vec::new(),
+            plate: Vec::new(),
+            x0: v(),
+            y0: v(),
+            mass: v(),
+            volume0: v(),
+            volume: v(),
+            pressure: v(),
+            temperature: v(),
+            porosity: v(),
+            peak_pressure: v(),
+            peak_pressure_time: v(),
+            peak_temperature: v(),
+            peak_temperature_time: v(),
+        }
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn push(&mut self, x: f64, y: f64, m: u16, plate: u8, mass: f64, volume: f64, (p, t, phi): (f64, f64, f64)) {
+        self.x.push(x);
+        self.y.push(y);
+        self.x0.push(x);
+        self.y0.push(y);
+        self.material.push(m);
+        self.plate.push(plate);
+        self.mass.push(mass);
+        self.volume0.push(volume);
+        self.volume.push(volume);
+        self.pressure.push(p);
+        self.temperature.push(t);
+        self.porosity.push(phi);
+        self.peak_pressure.push(p);
+        self.peak_pressure_time.push(0.0);
+        self.peak_temperature.push(t);
+        self.peak_temperature_time.push(0.0);
+    }
+
+    /// Number of tracers.
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    /// Whether there are none.
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    /// Stage `tracers`: moves every tracer over the step just taken (`flow`), then
+    /// reads its material's state at the new position and updates the peaks at
+    /// model time `time`.
+    pub fn advance(&mut self, g: &Grid, flow: &Flow, mats: &MaterialState, time: f64) {
+        let motion = self.motion;
+        self.x.par_iter_mut().zip(self.y.par_iter_mut()).zip(self.material.par_iter()).for_each(|((x, y), &m)| {
+            let (nx, ny) = match motion {
+                Motion::Velocity => flow.by_velocity(g, *x, *y),
+                Motion::Material => flow.by_material_flux(g, mats, m as usize, *x, *y),
+            };
+            *x = nx;
+            *y = ny;
+        });
+        self.observe(g, mats, time);
+    }
+
+    /// Own-material state at each tracer's cell, current volume, and peaks.
+    fn observe(&mut self, g: &Grid, mats: &MaterialState, time: f64) {
+        let (x, y, material, mass) = (&self.x, &self.y, &self.material, &self.mass);
+        (&mut self.pressure, &mut self.temperature, &mut self.porosity, &mut self.volume)
+            .into_par_iter()
+            .zip((&mut self.peak_pressure, &mut self.peak_pressure_time, &mut self.peak_temperature, &mut self.peak_temperature_time).into_par_iter())
+            .enumerate()
+            .for_each(|(n, ((p, t, phi, vol), (pp, ppt, pt, ptt)))| {
+                let m = material[n] as usize;
+                let cell = cell_of(g, x[n], y[n]).filter(|&k| mats.vf0[m][k] > F_EPS);
+                let Some(k) = cell else {
+                    (*p, *t, *phi) = (f64::NAN, f64::NAN, f64::NAN);
+                    return;
+                };
+                (*p, *t, *phi) = own_state(mats, m, k);
+                *vol = mass[n] / mats.rho0[m][k];
+                if *p > *pp {
+                    (*pp, *ppt) = (*p, time);
+                }
+                if *t > *pt {
+                    (*pt, *ptt) = (*t, time);
+                }
+            });
+    }
+
+    /// Share of tracers in a cell that holds none of their material.
+    pub fn outside_own_material(&self, g: &Grid, mats: &MaterialState) -> f64 {
+        if self.is_empty() {
+            return 0.0;
+        }
+        let out = (0..self.len()).filter(|&n| cell_of(g, self.x[n], self.y[n]).is_none_or(|k| mats.vf0[self.material[n] as usize][k] <= F_EPS)).count();
+        out as f64 / self.len() as f64
+    }
+
+    /// Bytes of tracer state per tracer (for the memory report).
+    pub const BYTES_PER_TRACER: usize = 15 * 8 + 2 + 1;
+}
+
+/// Index of the interior cell holding (x, y), None outside the domain.
+pub fn cell_of(g: &Grid, x: f64, y: f64) -> Option<usize> {
+    let (fi, fj) = ((x - g.x0) / g.dx, (y - g.y0) / g.dy);
+    if !(fi >= 0.0 && fj >= 0.0) {
+        return None;
+    }
+    let (i, j) = (fi.floor() as usize, fj.floor() as usize);
+    (i < g.nx && j < g.ny).then(|| g.c(i as isize, j as isize))
+}
+
+fn dominant_material(mats: &MaterialState, k: usize) -> Option<usize> {
+    (0..mats.count()).filter(|&m| mats.vf0[m][k] > F_EPS).max_by(|&a, &b| mats.vf0[a][k].total_cmp(&mats.vf0[b][k]).then(b.cmp(&a)))
+}
+
+/// (P, T, porosity) of material `m` in cell `k` (porosity 0 if non-porous).
+fn own_state(mats: &MaterialState, m: usize, k: usize) -> (f64, f64, f64) {
+    (mats.material_pressure(m, k), mats.material_temperature(m, k), 1.0 - 1.0 / mats.distension(m, k))
+}
