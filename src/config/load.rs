@@ -81,12 +81,17 @@ pub fn parse_scene_in(text: &str, file: &str, overrides: &[String], base_dir: &s
             message: m,
         })?;
     }
-    let scene: Scene = serde_path_to_error::deserialize(table).map_err(|e| {
+    let schema_error = |e: serde_path_to_error::Error<toml::de::Error>| {
         let key = e.path().to_string();
         let message = with_suggestion(&e.inner().to_string());
         SceneError { file: file.to_string(), key: (key != ".").then_some(key), position: None, message }
-    })?;
-    let mut scene = scene;
+    };
+    let mut scene: Scene = if super::planar_impact::is_mesoscale(&table) {
+        let spec: super::planar_impact::PlanarImpactSpec = serde_path_to_error::deserialize(table).map_err(schema_error)?;
+        super::planar_impact::expand(&spec, file, base_dir)?
+    } else {
+        serde_path_to_error::deserialize(table).map_err(schema_error)?
+    };
     validate(&scene).map_err(|(key, message)| SceneError::at(file, key, message))?;
     scene.base_dir = base_dir.to_path_buf();
     for (i, m) in scene.materials.iter().enumerate() {

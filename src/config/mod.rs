@@ -8,11 +8,13 @@
 mod boundary;
 mod load;
 mod overrides;
+pub mod planar_impact;
 mod validate;
 
 pub use boundary::{BoundaryKind, BoundarySpec};
 pub use load::{SceneError, load_scene, parse_scene, parse_scene_in};
 pub use overrides::apply_override;
+pub use planar_impact::{Inclusion, Mesoscale, Plate};
 
 use serde::Deserialize;
 
@@ -36,6 +38,10 @@ pub struct Scene {
     pub initial: InitialSpec,
     #[serde(default)]
     pub output: OutputSpec,
+    /// What a planar-impact mesoscale scene (top-level `[impact]` table) derived:
+    /// plates, chondrules, abundances; None for an ordinary scene.
+    #[serde(skip)]
+    pub mesoscale: Option<Mesoscale>,
 }
 
 /// The fixed Eulerian grid.
@@ -429,6 +435,11 @@ pub struct OutputSpec {
     /// Record conservation diagnostics every this many cycles (1 = every cycle).
     #[serde(default = "one_u64")]
     pub diagnostics_every: u64,
+    /// Cell fields drawn as PNG images at every snapshot, `OUT_<field>_<NNNNNN>.png`
+    /// beside the HDF5 file `OUT.h5` (names as the snapshot datasets, e.g.
+    /// `"pressure"`, `"porosity"`, `"vfrac_matrix"`).
+    #[serde(default)]
+    pub png: Vec<String>,
 }
 
 fn one_u64() -> u64 {
@@ -437,7 +448,7 @@ fn one_u64() -> u64 {
 
 impl Default for OutputSpec {
     fn default() -> Self {
-        Self { times: Vec::new(), interval: None, diagnostics_every: 1 }
+        Self { times: Vec::new(), interval: None, diagnostics_every: 1, png: Vec::new() }
     }
 }
 

@@ -9,6 +9,8 @@ use crate::hydro::materials::MaterialState;
 use crate::hydro::{Direction, Params, Solver};
 use crate::state::State;
 
+pub mod inclusions;
+
 /// The grid a scene asks for.
 pub fn grid(scene: &Scene) -> Grid {
     let [nx, ny] = scene.grid.cells;
@@ -74,19 +76,109 @@ fn point_state(spec: &StateSpec, eos: &Eos, alpha0: f64, x: f64, y: f64) -> (f64
     (rho, e, u, v)
 }
 
+/// Whether (x, y) lies in region `r`.
+fn inside(r: &crate::config::RegionSpec, x: f64, y: f64) -> bool {
+    if let Some(rc) = &r.rect {
+        x >= rc.x[0] && x <= rc.x[1] && y >= rc.y[0] && y <= rc.y[1]
+    } else if let Some(h) = &r.half_plane {
+        h.normal[0] * x + h.normal[1] * y <= h.offset
+    } else if let Some(d) = &r.disk {
+        (x - d.centre[0]).powi(2) + (y - d.centre[1]).powi(2) <= d.radius * d.radius
+    } else {
+        false
+    }
+}
+
+/// The regions that may contain a point, by bucket of a uniform grid over the
+/// domain (compressed rows: bucket b holds `list[start[b]..start[b + 1]]`, region
+/// indices ascending). A region is listed in every bucket its bounding box touches
+/// (a half-plane in all), with coordinates clamped into the grid, so that a point's
+/// clamped bucket lists every region containing it: scanning that list from the end
+/// finds the same last containing region as scanning all regions, in O(regions per
+/// bucket) instead of O(regions).
+struct RegionIndex {
+    x0: f64,
+    y0: f64,
+    bw: f64,
+    bh: f64,
+    nbx: usize,
+    nby: usize,
+    start: Vec<usize>,
+    list: Vec<u32>,
+}
+
+/// Cells per bucket side: fine enough that a bucket meets few chondrules, coarse
+/// enough that the index stays far smaller than the grid.
+const BUCKET_CELLS: usize = 4;
+
+impl RegionIndex {
+    fn new(scene: &Scene, g: &Grid) -> Self {
+        let nbx = g.nx.div_ceil(BUCKET_CELLS).max(1);
+        let nby = g.ny.div_ceil(BUCKET_CELLS).max(1);
+        let (bw, bh) = (g.dx * g.nx as f64 / nbx as f64, g.dy * g.ny as f64 / nby as f64);
+        let mut idx = Self { x0: g.x0, y0: g.y0, bw, bh, nbx, nby, start: vec![0; nbx * nby + 1], list: Vec::new() };
+        let ranges: Vec<[usize; 4]> = scene
+            .initial
+            .regions
+            .iter()
+            .map(|r| {
+                let bbox = if let Some(rc) = &r.rect {
+                    Some([rc.x[0], rc.x[1], rc.y[0], rc.y[1]])
+                } else {
+                    r.disk.as_ref().map(|d| [d.centre[0] - d.radius, d.centre[0] + d.radius, d.centre[1] - d.radius, d.centre[1] + d.radius])
+                };
+                match bbox {
+                    Some([xa, xb, ya, yb]) => {
+                        let (i0, j0) = idx.bucket(xa, ya);
+                        let (i1, j1) = idx.bucket(xb, yb);
+                        [i0, i1, j0, j1]
+                    }
+                    None => [0, nbx - 1, 0, nby - 1],
+                }
+            })
+            .collect();
+        for r in &ranges {
+            for j in r[2]..=r[3] {
+                for i in r[0]..=r[1] {
+                    idx.start[j * nbx + i + 1] += 1;
+                }
+            }
+        }
+        for b in 0..nbx * nby {
+            idx.start[b + 1] += idx.start[b];
+        }
+        let mut fill = idx.start.clone();
+        idx.list = vec![0; idx.start[nbx * nby]];
+        for (k, r) in ranges.iter().enumerate() {
+            for j in r[2]..=r[3] {
+                for i in r[0]..=r[1] {
+                    let b = j * nbx + i;
+                    idx.list[fill[b]] = k as u32;
+                    fill[b] += 1;
+                }
+            }
+        }
+        idx
+    }
+
+    /// Clamped bucket of a point; monotone in each coordinate.
+    fn bucket(&self, x: f64, y: f64) -> (usize, usize) {
+        let clamp = |t: f64, n: usize| if t.is_nan() || t <= 0.0 { 0 } else { (t as usize).min(n - 1) };
+        (clamp(((x - self.x0) / self.bw).floor(), self.nbx), clamp(((y - self.y0) / self.bh).floor(), self.nby))
+    }
+
+    fn candidates(&self, x: f64, y: f64) -> &[u32] {
+        let (i, j) = self.bucket(x, y);
+        let b = j * self.nbx + i;
+        &self.list[self.start[b]..self.start[b + 1]]
+    }
+}
+
 /// The spec that owns point (x, y): the last region containing it, else the background.
-fn spec_at(scene: &Scene, x: f64, y: f64) -> &StateSpec {
-    for r in scene.initial.regions.iter().rev() {
-        let inside = if let Some(rc) = &r.rect {
-            x >= rc.x[0] && x <= rc.x[1] && y >= rc.y[0] && y <= rc.y[1]
-        } else if let Some(h) = &r.half_plane {
-            h.normal[0] * x + h.normal[1] * y <= h.offset
-        } else if let Some(d) = &r.disk {
-            (x - d.centre[0]).powi(2) + (y - d.centre[1]).powi(2) <= d.radius * d.radius
-        } else {
-            false
-        };
-        if inside {
+fn spec_at<'a>(scene: &'a Scene, index: &RegionIndex, x: f64, y: f64) -> &'a StateSpec {
+    for &k in index.candidates(x, y).iter().rev() {
+        let r = &scene.initial.regions[k as usize];
+        if inside(r, x, y) {
             return &r.state;
         }
     }
@@ -127,14 +219,14 @@ struct Samples {
     mom: (f64, f64),
 }
 
-fn sample(scene: &Scene, eos: &[Eos], alpha0: &[f64], g: &Grid, n: usize, x0: f64, y0: f64) -> Samples {
+fn sample(scene: &Scene, index: &RegionIndex, eos: &[Eos], alpha0: &[f64], g: &Grid, n: usize, x0: f64, y0: f64) -> Samples {
     let nm = eos.len();
     let mut out = Samples { count: vec![0.0; nm], mass: vec![0.0; nm], energy: vec![0.0; nm], mom: (0.0, 0.0) };
     for b in 0..n {
         for a in 0..n {
             let x = x0 + (a as f64 + 0.5) / n as f64 * g.dx;
             let y = y0 + (b as f64 + 0.5) / n as f64 * g.dy;
-            let spec = spec_at(scene, x, y);
+            let spec = spec_at(scene, index, x, y);
             let Some(m) = material_index(scene, spec) else { continue };
             let (rho, e, u, v) = point_state(spec, &eos[m], alpha0[m], x, y);
             out.count[m] += 1.0;
@@ -158,6 +250,7 @@ pub fn initial_state(scene: &Scene, g: &Grid, eos: &[Eos]) -> (State, Option<Mat
     let cnt = (n * n) as f64;
     let multi = is_multi_material(scene);
     let alpha0 = initial_distension(scene);
+    let index = RegionIndex::new(scene, g);
     let mut mats = multi.then(|| {
         let names = scene.materials.iter().map(|m| m.name.clone()).collect();
         let pmin = scene.materials.iter().map(|m| m.min_pressure).collect();
@@ -177,7 +270,7 @@ pub fn initial_state(scene: &Scene, g: &Grid, eos: &[Eos]) -> (State, Option<Mat
     });
     for j in 0..g.ny as isize {
         for i in 0..g.nx as isize {
-            let sm = sample(scene, eos, &alpha0, g, n, g.xn(i), g.yn(j));
+            let sm = sample(scene, &index, eos, &alpha0, g, n, g.xn(i), g.yn(j));
             let k = g.c(i, j);
             let (mass, energy): (f64, f64) = (sm.mass.iter().sum(), sm.energy.iter().sum());
             st.density0[k] = mass / cnt;
@@ -199,7 +292,7 @@ pub fn initial_state(scene: &Scene, g: &Grid, eos: &[Eos]) -> (State, Option<Mat
     }
     for j in 0..=g.ny as isize {
         for i in 0..=g.nx as isize {
-            let sm = sample(scene, eos, &alpha0, g, n, g.xn(i) - 0.5 * g.dx, g.yn(j) - 0.5 * g.dy);
+            let sm = sample(scene, &index, eos, &alpha0, g, n, g.xn(i) - 0.5 * g.dx, g.yn(j) - 0.5 * g.dy);
             let mass: f64 = sm.mass.iter().sum();
             let k = g.n(i, j);
             if mass > 0.0 {
@@ -289,5 +382,46 @@ pub fn describe(scene: &Scene, file: &str) -> String {
     let _ = writeln!(o, "memory     ≈ {:.1} MB of state ({:.0} bytes per cell)", bpc * g.cells() as f64 / 1e6, bpc);
     let names: Vec<&str> = solver.stages().iter().map(|s| s.name()).collect();
     let _ = writeln!(o, "stages     {}", names.join(" → "));
+    if let Some(m) = &scene.mesoscale {
+        describe_mesoscale(&mut o, m, &g);
+    }
     o
+}
+
+/// The derived values of a planar-impact mesoscale scene.
+fn describe_mesoscale(o: &mut String, m: &crate::config::Mesoscale, g: &Grid) {
+    use std::fmt::Write;
+    let _ = writeln!(o, "mesoscale  planar impact at {} m/s along +x, seed {}, tracers \"{}\"", m.velocity, m.seed, m.tracers.method);
+    for p in &m.plates {
+        let n = m.disks.iter().filter(|d| m.plates[d.plate].name == p.name).count();
+        let _ = writeln!(
+            o,
+            "plate      {:<6} x ∈ [{:.4e}, {:.4e}] m, thickness {:.4e} m ({}), {n} chondrules, matrix abundance {:.4}",
+            p.name,
+            p.x[0],
+            p.x[1],
+            p.thickness(),
+            if p.derived { "derived" } else { "given" },
+            p.matrix_abundance
+        );
+    }
+    let (d_lo, d_hi) = m.disks.iter().fold((f64::INFINITY, 0.0f64), |(a, b), d| (a.min(2.0 * d.radius), b.max(2.0 * d.radius)));
+    let _ = writeln!(o, "chondrules {} in all, diameters {:.4e} … {:.4e} m; width (period along y) {:.4e} m", m.disks.len(), d_lo, d_hi, m.width);
+    let _ = writeln!(
+        o,
+        "abundance  matrix A_mi requested {:.4}, achieved {:.4} in the sample; φ_mi {:.4}, φ_bi = A_mi φ_mi = {:.4}",
+        m.matrix_abundance_requested, m.matrix_abundance, m.matrix_porosity, m.bulk_porosity
+    );
+    let _ = writeln!(o, "resolution {:.3} cells per mean radius, cell size {:.4e} m, {} × {} = {} cells", m.cppr, m.cell_size, g.nx, g.ny, g.cells());
+    let _ = writeln!(o, "waves      estimated shock speed U = {:.4e} m/s, Lagrangian release speed c_L = {:.4e} m/s", m.shock_speed, m.release_speed);
+    let _ = writeln!(
+        o,
+        "end time   {:.4e} s ({})",
+        m.end_time,
+        if m.end_time_auto {
+            format!("auto: {} (L_f/U + (L_f + L_c + L_s)/c_L), the flyer's rear release past the sample", crate::config::planar_impact::SPEED_MARGIN)
+        } else {
+            "given".into()
+        }
+    );
 }
