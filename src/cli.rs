@@ -1,4 +1,4 @@
-//! The command line: `mesoshock run | check`. Errors go to stderr with context;
+//! The command line: `mesoshock run | check | setup | eos | hugoniot`. Errors go to stderr with context;
 //! exit codes are in [`crate::error`].
 
 use crate::config::{Scene, load_scene};
@@ -24,6 +24,8 @@ pub struct Cli {
 const EXAMPLES: &str = "\
 Examples:
   mesoshock check configs/verification/sod_x.toml
+  mesoshock check configs/reference.toml --set resolution.cppr=20
+  mesoshock setup configs/reference.toml --set seed=7 --png layout.png
   mesoshock run configs/verification/sod_x.toml -o sod.h5
   mesoshock run configs/verification/sod_x.toml --set grid.cells=[800,4] --set time.end=0.2
   for v in 300 500 700; do mesoshock run impact.toml --set initial.regions.0.state.velocity=[$v,0] -o v$v.h5; done
@@ -37,6 +39,9 @@ pub enum Command {
     Run(RunArgs),
     /// Validate a scene and print the derived set-up without running it.
     Check(SceneArgs),
+    /// Build a scene's initial state and draw its materials as a PNG without running
+    /// it: chondrules light, matrix dark, void black, plate boundaries red.
+    Setup(SetupArgs),
     /// Equation-of-state tables: build our own, inspect, convert between formats.
     #[command(subcommand)]
     Eos(EosCommand),
@@ -96,6 +101,19 @@ pub struct SceneArgs {
 }
 
 #[derive(Args, Debug)]
+pub struct SetupArgs {
+    #[command(flatten)]
+    pub scene: SceneArgs,
+    /// PNG file to write: one pixel per cell, or square blocks of pixels per cell when
+    /// the grid is small (the longer side at least 400 pixels).
+    #[arg(long, value_name = "FILE")]
+    pub png: PathBuf,
+    /// Overwrite an existing PNG file.
+    #[arg(long)]
+    pub force: bool,
+}
+
+#[derive(Args, Debug)]
 pub struct RunArgs {
     #[command(flatten)]
     pub scene: SceneArgs,
@@ -128,6 +146,7 @@ pub fn main() -> i32 {
     match cli.command {
         Command::Run(a) => cmd_run(a),
         Command::Check(a) => cmd_check(a),
+        Command::Setup(a) => cmd_setup(a),
         Command::Eos(c) => cmd_eos(c),
         Command::Hugoniot(a) => match crate::analysis::hugoniot::run(&a) {
             Ok(text) => {
@@ -214,6 +233,38 @@ fn cmd_check(a: SceneArgs) -> i32 {
     };
     print!("{}", setup::describe(&scene, &a.scene.display().to_string()));
     EXIT_OK
+}
+
+fn cmd_setup(a: SetupArgs) -> i32 {
+    let (scene, _) = match load(&a.scene) {
+        Ok(s) => s,
+        Err(code) => return code,
+    };
+    if let Err(e) = refuse_existing(&a.png, a.force) {
+        eprintln!("error: {e}");
+        return EXIT_INPUT;
+    }
+    let g = setup::grid(&scene);
+    let eos: Vec<_> = scene.materials.iter().map(|m| setup::eos(&m.eos, &scene.base_dir)).collect();
+    let (_, mats) = setup::initial_state(&scene, &g, &eos);
+    let (names, vfrac) = match &mats {
+        Some(m) => (m.names.clone(), m.vf0.iter().map(|vf| g.interior_cells(vf)).collect()),
+        None => (vec![scene.materials[0].name.clone()], vec![vec![1.0; g.cells()]]),
+    };
+    let domain_end = g.x0 + g.nx as f64 * g.dx;
+    let lines: Vec<f64> =
+        scene.mesoscale.as_ref().map_or(Vec::new(), |m| m.plates.iter().flat_map(|p| p.x).filter(|&x| x < domain_end).map(|x| (x - g.x0) / g.dx).collect());
+    let img = crate::output::png::material_image(&names, &vfrac, g.nx, g.ny, &lines);
+    match img.save(&a.png) {
+        Ok(()) => {
+            eprintln!("mesoshock: wrote {} ({} × {} pixels for {} × {} cells)", a.png.display(), img.width, img.height, g.nx, g.ny);
+            EXIT_OK
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            EXIT_INPUT
+        }
+    }
 }
 
 fn table_format(name: &str) -> Result<crate::eos::formats::TableFormat, String> {

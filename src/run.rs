@@ -126,7 +126,52 @@ fn material_fields(s: &Solver) -> Vec<(String, &'static str, Vec<f64>)> {
     out
 }
 
-fn write_snapshot(w: &mut RunWriter, s: &mut Solver, index: usize, diag: &DiagnosticsSeries) -> Result<(), OutputError> {
+/// Bulk porosity of the matter in each cell: the pore volume of the porous
+/// materials over the matter volume, Σ_m f_m (1 − 1/α_m) / Σ_m f_m (0 where the cell
+/// is void). None without porous materials.
+fn porosity_field(s: &Solver) -> Option<Vec<f64>> {
+    let m = s.materials.as_ref().filter(|m| m.any_porous())?;
+    let g = &s.state.grid;
+    let mut out = Vec::with_capacity(g.cells());
+    for j in 0..g.ny as isize {
+        for i in 0..g.nx as isize {
+            let k = g.c(i, j);
+            let (mut pores, mut matter) = (0.0, 0.0);
+            for n in 0..m.count() {
+                let f = m.vf0[n][k];
+                matter += f;
+                if m.porosity[n].is_some() {
+                    pores += f * (1.0 - 1.0 / m.alpha0[n][k]);
+                }
+            }
+            out.push(if matter > crate::hydro::materials::F_EPS { pores / matter } else { 0.0 });
+        }
+    }
+    Some(out)
+}
+
+/// Where PNG pictures of a run go: `<stem>_<field>_<NNNNNN>.png` for each field.
+struct PngOutput<'a> {
+    stem: PathBuf,
+    fields: &'a [String],
+}
+
+impl PngOutput<'_> {
+    fn write(&self, fields: &[FieldData], nx: usize, ny: usize, index: usize) -> Result<(), OutputError> {
+        for name in self.fields {
+            let path = PathBuf::from(format!("{}_{name}_{index:06}.png", self.stem.display()));
+            let bad = |reason: String| OutputError::InvalidPath { path: path.clone(), reason };
+            let f = fields
+                .iter()
+                .find(|f| f.name == name.as_str() && f.centring == Centring::Cell)
+                .ok_or_else(|| bad(format!("no cell field `{name}` in this run")))?;
+            crate::output::png::field_image(f.data, nx, ny, None).save(&path).map_err(bad)?;
+        }
+        Ok(())
+    }
+}
+
+fn write_snapshot(w: &mut RunWriter, s: &mut Solver, index: usize, diag: &DiagnosticsSeries, png: &PngOutput) -> Result<(), OutputError> {
     let g = s.state.grid.clone();
     let density = g.interior_cells(&s.state.density0);
     let energy = g.interior_cells(&s.state.energy0);
@@ -144,9 +189,14 @@ fn write_snapshot(w: &mut RunWriter, s: &mut Solver, index: usize, diag: &Diagno
         fields.push(cell("temperature", "K", &temperature));
     }
     fields.extend([cell("vx_cell", "m/s", &vxc), cell("vy_cell", "m/s", &vyc), node("vx", "m/s", &vx), node("vy", "m/s", &vy)]);
+    let porosity = porosity_field(s);
+    if let Some(p) = &porosity {
+        fields.push(cell("porosity", "1", p));
+    }
     for (name, unit, data) in &per_material {
         fields.push(FieldData { name, unit, centring: Centring::Cell, data });
     }
+    png.write(&fields, g.nx, g.ny, index)?;
     let snap = Snapshot { index, time: s.state.time, cycle: s.state.cycle, fields };
     w.write_snapshot(&snap, diag)
 }
@@ -182,9 +232,10 @@ pub fn run(scene: &Scene, scene_path: &Path, scene_text: &str, opts: &RunOptions
         command_line: opts.command_line.clone(),
         scene_path: scene_path.display().to_string(),
         scene_text: scene_text.to_string(),
-        seed: None,
+        seed: scene.mesoscale.as_ref().map(|m| m.seed),
     };
     let mut writer = RunWriter::create(&opts.output, &prov, &g.x_nodes(), &g.y_nodes(), opts.force)?;
+    let png = PngOutput { stem: opts.output.with_extension(""), fields: &scene.output.png };
     let stages: Vec<&'static str> = solver.stages().iter().map(|s| s.name()).collect();
     if opts.progress {
         eprintln!("mesoshock: stages: {}", stages.join(" → "));
@@ -209,7 +260,7 @@ pub fn run(scene: &Scene, scene_path: &Path, scene_text: &str, opts: &RunOptions
     push_diag(&mut diag, &solver, &initial, 0.0);
     let mut compute_seconds = 0.0;
     let outcome: Result<(), (String, Option<i32>)> = pool.install(|| {
-        write_snapshot(&mut writer, &mut solver, 0, &diag).map_err(|e| (e.to_string(), None))?;
+        write_snapshot(&mut writer, &mut solver, 0, &diag, &png).map_err(|e| (e.to_string(), None))?;
         let mut next = 1;
         let mut ke_loss_since = 0.0;
         while next < times.len() {
@@ -224,7 +275,7 @@ pub fn run(scene: &Scene, scene_path: &Path, scene_text: &str, opts: &RunOptions
                     if diag.cycle.last() != Some(&solver.state.cycle) {
                         push_diag(&mut diag, &solver, &tot, ke_loss_since);
                     }
-                    write_snapshot(&mut writer, &mut solver, next, &diag).map_err(|e| (e.to_string(), None))?;
+                    write_snapshot(&mut writer, &mut solver, next, &diag, &png).map_err(|e| (e.to_string(), None))?;
                 }
                 break;
             }
@@ -242,7 +293,7 @@ pub fn run(scene: &Scene, scene_path: &Path, scene_text: &str, opts: &RunOptions
             }
             progress.update(solver.state.cycle, solver.state.time, info.dt);
             if at_output {
-                write_snapshot(&mut writer, &mut solver, next, &diag).map_err(|e| (e.to_string(), None))?;
+                write_snapshot(&mut writer, &mut solver, next, &diag, &png).map_err(|e| (e.to_string(), None))?;
                 next += 1;
             }
         }

@@ -170,7 +170,32 @@ pub fn validate(s: &Scene) -> Check {
     if o.diagnostics_every == 0 {
         return fail("output.diagnostics_every", "value 0 must be ≥ 1");
     }
+    let fields = png_fields(s);
+    for (i, name) in o.png.iter().enumerate() {
+        if !fields.contains(name) {
+            return fail(format!("output.png.{i}"), format!("value \"{name}\" is not a cell field of this scene; allowed: {}", fields.join(", ")));
+        }
+    }
     Ok(())
+}
+
+/// The cell fields a run of `s` writes, which `[output] png` may draw (as in
+/// `run::write_snapshot`).
+pub fn png_fields(s: &Scene) -> Vec<String> {
+    let mut f: Vec<String> = ["density", "pressure", "internal_energy", "vx_cell", "vy_cell"].map(String::from).to_vec();
+    if !crate::setup::is_multi_material(s) {
+        f.push("temperature".into());
+        return f;
+    }
+    if s.materials.iter().any(|m| m.porosity.is_some()) {
+        f.push("porosity".into());
+    }
+    for m in &s.materials {
+        for q in ["vfrac", "density", "internal_energy", "pressure", "temperature"] {
+            f.push(format!("{q}_{}", m.name));
+        }
+    }
+    f
 }
 
 fn validate_state(key: &str, st: &StateSpec, names: &[&str], porous: &[&str]) -> Check {

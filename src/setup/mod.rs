@@ -425,3 +425,57 @@ fn describe_mesoscale(o: &mut String, m: &crate::config::Mesoscale, g: &Grid) {
         }
     );
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The last region containing (x, y) by testing every region: what the bucketed
+    /// lookup must reproduce.
+    fn spec_at_all<'a>(scene: &'a Scene, x: f64, y: f64) -> &'a StateSpec {
+        scene.initial.regions.iter().rev().find(|r| inside(r, x, y)).map_or(&scene.initial.background, |r| &r.state)
+    }
+
+    /// Every sub-sample point initial_state visits (cells and node dual cells) gets the
+    /// same region from the index as from the full scan, so initial states are
+    /// unchanged bit for bit.
+    fn assert_index_matches(scene: &Scene) {
+        let g = grid(scene);
+        let index = RegionIndex::new(scene, &g);
+        let n = scene.numerics.init_subsamples as usize;
+        let mut checked = 0;
+        for j in 0..=g.ny as isize {
+            for i in 0..=g.nx as isize {
+                for (x0, y0) in [(g.xn(i), g.yn(j)), (g.xn(i) - 0.5 * g.dx, g.yn(j) - 0.5 * g.dy)] {
+                    for b in 0..n {
+                        for a in 0..n {
+                            let x = x0 + (a as f64 + 0.5) / n as f64 * g.dx;
+                            let y = y0 + (b as f64 + 0.5) / n as f64 * g.dy;
+                            assert!(std::ptr::eq(spec_at(scene, &index, x, y), spec_at_all(scene, x, y)), "({x}, {y})");
+                            checked += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(checked > 0);
+    }
+
+    #[test]
+    fn bucketed_region_lookup_matches_the_full_scan() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs");
+        let mut files: Vec<_> = std::fs::read_dir(dir.join("verification")).unwrap().map(|e| e.unwrap().path()).collect();
+        files.push(dir.join("planar_dunite_serpentine.toml"));
+        files.sort();
+        for f in &files {
+            let (mut scene, _) = crate::config::load_scene(f, &[]).unwrap();
+            // Coarser grids keep the test fast; the lookup does not depend on the size.
+            let [nx, ny] = scene.grid.cells;
+            scene.grid.cells = [nx.min(120), ny.min(120)];
+            assert_index_matches(&scene);
+        }
+        let (scene, _) = crate::config::load_scene(&dir.join("reference.toml"), &["resolution.cppr=3".into()]).unwrap();
+        assert!(scene.initial.regions.len() > 50);
+        assert_index_matches(&scene);
+    }
+}

@@ -1,0 +1,314 @@
+//! Planar-impact mesoscale scenes: the chondrule layout (seeded, non-overlapping,
+//! at the requested abundance), the `--set` keys a study sweeps, and the `check`,
+//! `setup --png` and PNG snapshot paths of the binary.
+
+use mesoshock::config::{EosSpec, Mesoscale, Scene, load_scene};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn reference() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("configs/reference.toml")
+}
+
+fn scene(sets: &[&str]) -> Scene {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    load_scene(&reference(), &sets).unwrap_or_else(|e| panic!("{e}")).0
+}
+
+fn meso(s: &Scene) -> &Mesoscale {
+    s.mesoscale.as_ref().expect("a mesoscale scene")
+}
+
+fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_mesoshock"))
+}
+
+fn decode(path: &Path) -> (u32, u32, Vec<u8>) {
+    let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = dec.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!(info.color_type, png::ColorType::Rgb);
+    buf.truncate(info.buffer_size());
+    (info.width, info.height, buf)
+}
+
+#[test]
+fn same_seed_same_layout_other_seed_other_layout() {
+    let a = scene(&["seed=5"]);
+    let b = scene(&["seed=5"]);
+    let c = scene(&["seed=6"]);
+    assert!(!meso(&a).disks.is_empty());
+    assert_eq!(meso(&a).disks, meso(&b).disks);
+    assert_eq!(a.initial.regions, b.initial.regions);
+    assert_ne!(meso(&a).disks, meso(&c).disks);
+    // The layout does not depend on the resolution (a resolution study keeps it).
+    assert_eq!(meso(&a).disks, meso(&scene(&["seed=5", "resolution.cppr=3"])).disks);
+}
+
+#[test]
+fn achieved_abundance_is_within_one_percent() {
+    for a in [0.3, 0.5, 0.7, 0.8] {
+        let s = scene(&[&format!("sample.matrix_abundance={a}")]);
+        let m = meso(&s);
+        assert_eq!(m.matrix_abundance_requested, a);
+        let got = m.plate("sample").unwrap().matrix_abundance;
+        assert!((got - a).abs() <= 0.01, "A_mi = {a}: achieved {got}");
+        assert_eq!(got, m.matrix_abundance);
+        // the achieved value is the disks' area, not a bookkeeping number
+        let p = m.plate("sample").unwrap();
+        let solid: f64 = m.disks.iter().filter(|d| m.plates[d.plate].name == "sample").map(|d| std::f64::consts::PI * d.radius * d.radius).sum();
+        let area = p.thickness() * m.width;
+        assert!((1.0 - solid / area - got).abs() < 1e-12);
+        assert!((m.bulk_porosity - got * 0.7).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn no_two_disks_overlap_even_across_the_periodic_sides() {
+    let s = scene(&["sample.matrix_abundance=0.3", "seed=11"]);
+    let m = meso(&s);
+    let w = m.width;
+    let mut wrapped = 0;
+    for (i, a) in m.disks.iter().enumerate() {
+        let p = &m.plates[a.plate];
+        assert!(a.centre[0] - a.radius >= p.x[0] - 1e-15 && a.centre[0] + a.radius <= p.x[1] + 1e-15, "{a:?} leaves the {} plate", p.name);
+        assert!((0.0..w).contains(&a.centre[1]), "{a:?}");
+        if a.centre[1] < a.radius || a.centre[1] > w - a.radius {
+            wrapped += 1;
+        }
+        for b in &m.disks[i + 1..] {
+            let dx = a.centre[0] - b.centre[0];
+            let mut dy = a.centre[1] - b.centre[1];
+            dy -= w * (dy / w).round();
+            assert!(dx.hypot(dy) >= (a.radius + b.radius) * (1.0 - 1e-12), "{a:?} overlaps {b:?}");
+        }
+    }
+    // disks crossing y = 0 or y = W exist and are painted on both sides
+    assert!(wrapped > 0);
+    let disk_regions = s.initial.regions.iter().filter(|r| r.disk.is_some()).count();
+    assert_eq!(disk_regions, m.disks.len() + wrapped);
+}
+
+#[test]
+fn impossible_abundance_is_refused_naming_the_key() {
+    let t = std::time::Instant::now();
+    let e = load_scene(&reference(), &["sample.matrix_abundance=0.05".into()]).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("sample.matrix_abundance"));
+    assert!(e.message.contains("0.05") && e.message.contains("cannot pack"), "{e}");
+    assert!(t.elapsed().as_secs_f64() < 10.0);
+    let e = load_scene(&reference(), &["sample.matrix_abundance=1.5".into()]).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("sample.matrix_abundance"));
+    assert!(e.to_string().contains("reference.toml") && e.message.contains("1.5"), "{e}");
+}
+
+#[test]
+fn required_set_keys_change_what_they_should() {
+    let base = scene(&[]);
+    let m0 = meso(&base);
+
+    let s = scene(&["impact.velocity=1000"]);
+    assert_eq!(meso(&s).velocity, 1000.0);
+    let flyer = &s.initial.regions[0];
+    assert_eq!(flyer.state.velocity, [1000.0, 0.0]);
+    assert_eq!(s.initial.regions[1].state.velocity, [0.0, 0.0]);
+    assert!(meso(&s).end_time > m0.end_time, "a slower impact takes longer");
+    let flyer_disks = s.initial.regions.iter().filter(|r| r.disk.is_some() && r.state.velocity[0] == 1000.0).count();
+    assert!(flyer_disks > 0);
+
+    let s = scene(&["sample.matrix_abundance=0.5"]);
+    assert!((meso(&s).matrix_abundance - 0.5).abs() <= 0.01);
+    assert!(meso(&s).disks.len() > m0.disks.len());
+
+    let s = scene(&["matrix.porosity=0.6"]);
+    assert_eq!(s.materials[0].name, "matrix");
+    assert_eq!(s.materials[0].porosity.as_ref().unwrap().porosity, 0.6);
+    assert!((meso(&s).bulk_porosity - 0.6 * meso(&s).matrix_abundance).abs() < 1e-12);
+
+    let s = scene(&["matrix.material=serpentine"]);
+    assert_eq!(s.materials[0].eos, EosSpec::Table { table: "serpentine".into() });
+    assert_eq!(s.materials[0].strength.as_ref().unwrap().melt_temperature, Some(1098.0));
+    assert_eq!(s.materials[1].eos, EosSpec::Table { table: "dunite".into() });
+    assert_eq!(base.materials[0].strength.as_ref().unwrap().melt_temperature, Some(1373.0));
+    let e = load_scene(&reference(), &["matrix.material=granite".into()]).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("matrix.material"));
+
+    let s = scene(&["resolution.cppr=20"]);
+    assert_eq!(meso(&s).cppr, 20.0);
+    assert!((meso(&s).cell_size - m0.cell_size / 2.0).abs() < 1e-15);
+    assert_eq!(s.grid.cells[1], 2 * base.grid.cells[1]);
+    assert_eq!(meso(&s).disks, m0.disks);
+
+    let s = scene(&["resolution.cell_size=5e-5"]);
+    assert_eq!(meso(&s).cell_size, 5e-5);
+    assert!((meso(&s).cppr - 0.325e-3 / 5e-5).abs() < 1e-9);
+    let e = load_scene(&reference(), &["resolution.cell_size=5e-5".into(), "resolution.cppr=4".into()]).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("resolution"));
+
+    let s = scene(&["seed=2"]);
+    assert_eq!(meso(&s).seed, 2);
+    let e = load_scene(&reference(), &["seed=-1".into()]).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("seed"));
+
+    let s = scene(&["time.end=1e-6"]);
+    assert_eq!(s.time.end, 1e-6);
+    assert!(!meso(&s).end_time_auto);
+    let s = scene(&["time.end=auto"]);
+    assert!(meso(&s).end_time_auto);
+    assert_eq!(s.time.end, m0.end_time);
+    let e = load_scene(&reference(), &["time.end=soon".into()]).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("time.end"));
+    assert!(e.message.contains("auto"), "{e}");
+
+    assert_eq!(m0.tracers.method, "material");
+    assert_eq!(meso(&scene(&["tracers.method=velocity"])).tracers.method, "velocity");
+    let e = load_scene(&reference(), &["tracers.method=fluid".into()]).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("tracers.method"));
+
+    let s = scene(&["chondrules.diameter=[0.2e-3,0.4e-3]"]);
+    assert!(meso(&s).disks.iter().all(|d| (0.1e-3..=0.2e-3).contains(&d.radius)));
+    let s = scene(&["cover.thickness=2e-3"]);
+    let c = meso(&s).plate("cover").unwrap();
+    assert_eq!((c.thickness(), c.derived), (2e-3, false));
+    let e = load_scene(&reference(), &["impact.velocty=1".into()]).unwrap_err();
+    assert!(e.to_string().contains("did you mean `velocity`?"), "{e}");
+}
+
+#[test]
+fn derived_plates_follow_their_criteria() {
+    let s = scene(&[]);
+    let m = meso(&s);
+    let t = |n: &str| m.plate(n).unwrap().thickness();
+    let (l_f, l_c, l_s, l_b) = (t("flyer"), t("cover"), t("sample"), t("buffer"));
+    assert!(m.plates.iter().all(|p| p.derived));
+    assert!((l_c - 4e-3).abs() < 1e-15 && (l_s - 4e-3).abs() < 1e-15);
+    // flyer: its rear release reaches the sample's far side after the shock
+    let (u, c) = (m.shock_speed, m.release_speed);
+    assert!(c > u && u > 0.0);
+    assert!(l_f / u + (l_f + l_c + l_s) / c >= (l_c + l_s) / u);
+    // auto end: the release head has passed the sample
+    assert!(m.end_time >= l_f / u + (l_f + l_c + l_s) / c);
+    // buffer: a release from its far end, with 25 % faster waves, arrives after the end
+    let k = 1.25;
+    assert!((l_c + l_s + l_b) / (k * u) + l_b / (k * c) >= m.end_time * (1.0 - 1e-12));
+    // plates tile the target, the grid ends at the buffer's far side, void left of the flyer
+    assert_eq!(m.plates[0].x[1], 0.0);
+    for w in m.plates.windows(2) {
+        assert_eq!(w[0].x[1], w[1].x[0]);
+    }
+    let x_end = s.grid.origin[0] + s.grid.size[0];
+    assert!((x_end - m.plates[3].x[1]).abs() < 1e-12);
+    assert!(m.plates[0].x[0] - s.grid.origin[0] >= 8.0 * m.cell_size * (1.0 - 1e-9));
+    assert!(s.grid.cells[0] * s.grid.cells[1] < 200_000, "{:?}", s.grid.cells);
+}
+
+#[test]
+fn initial_state_is_fast_and_at_300_kelvin() {
+    use mesoshock::eos::EquationOfState;
+    let s = scene(&[]);
+    let g = mesoshock::setup::grid(&s);
+    let eos: Vec<_> = s.materials.iter().map(|m| mesoshock::setup::eos(&m.eos, &s.base_dir)).collect();
+    let t = std::time::Instant::now();
+    let (_, mats) = mesoshock::setup::initial_state(&s, &g, &eos);
+    let secs = t.elapsed().as_secs_f64();
+    eprintln!("initial state of {} cells with {} disk regions: {secs:.3} s", g.cells(), s.initial.regions.len() - 2);
+    assert!(secs < 2.0, "{secs} s");
+    let m = mats.unwrap();
+    // a pure matrix cell and a pure chondrule cell sit at 300 K on their tables
+    let pure = |n: usize| (0..g.len()).find(|&k| m.vf0[n][k] == 1.0).unwrap();
+    let (km, kc) = (pure(0), pure(1));
+    let alpha0 = 1.0 / (1.0 - 0.7);
+    assert!((m.eos[0].temperature(alpha0 * m.rho0[0][km], m.e0[0][km]) - 300.0).abs() < 0.5);
+    assert!((m.eos[1].temperature(m.rho0[1][kc], m.e0[1][kc]) - 300.0).abs() < 0.5);
+    assert!((m.rho0[1][kc] - 3320.0).abs() < 1e-9);
+    // the chondrule volume in the sample's cells matches the disks' area
+    let meso = meso(&s);
+    let p = meso.plate("sample").unwrap();
+    let (mut chondrule, mut total) = (0.0, 0.0);
+    for j in 0..g.ny as isize {
+        for i in 0..g.nx as isize {
+            let x = g.xc(i);
+            if x > p.x[0] && x < p.x[1] {
+                chondrule += m.vf0[1][g.c(i, j)];
+                total += 1.0;
+            }
+        }
+    }
+    assert!((1.0 - chondrule / total - meso.matrix_abundance).abs() < 0.01, "{}", 1.0 - chondrule / total);
+}
+
+#[test]
+fn check_prints_the_derived_values() {
+    let out = bin().arg("check").arg(reference()).output().unwrap();
+    let s = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    for key in [
+        "plate      flyer",
+        "plate      sample",
+        "(derived)",
+        "chondrules ",
+        "requested 0.7000, achieved 0.70",
+        "φ_bi",
+        "10.000 cells per mean radius",
+        "end time",
+        "auto",
+    ] {
+        assert!(s.contains(key), "`{key}` missing in:\n{s}");
+    }
+}
+
+#[test]
+fn setup_draws_the_initial_materials() {
+    let dir = tempfile::tempdir().unwrap();
+    let png_path = dir.path().join("layout.png");
+    let out = bin().arg("setup").arg(reference()).arg("--png").arg(&png_path).output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let s = scene(&[]);
+    let [nx, ny] = s.grid.cells.map(|n| n as usize);
+    let k = mesoshock::output::png::scale_for(nx, ny);
+    let (w, h, rgb) = decode(&png_path);
+    assert_eq!((w as usize, h as usize), (nx * k, ny * k));
+    let count = |c: [u8; 3]| rgb.chunks(3).filter(|p| *p == c).count();
+    use mesoshock::output::png::{LINE_COLOUR, VOID_COLOUR, material_colour};
+    assert!(count(material_colour("chondrule", 1)) > 0);
+    assert!(count(material_colour("matrix", 0)) > count(material_colour("chondrule", 1)));
+    assert!(count(VOID_COLOUR) > 0);
+    assert_eq!(count(LINE_COLOUR), 4 * h as usize, "four plate-boundary lines");
+    // an existing file is kept without --force
+    let again = bin().arg("setup").arg(reference()).arg("--png").arg(&png_path).output().unwrap();
+    assert_eq!(again.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&again.stderr).contains("--force"));
+}
+
+#[test]
+fn a_tiny_run_writes_field_pictures_with_a_colour_bar() {
+    let dir = tempfile::tempdir().unwrap();
+    let h5 = dir.path().join("tiny.h5");
+    let out = bin()
+        .arg("run")
+        .arg(reference())
+        .args(["--set", "resolution.cppr=1", "--set", "time.max_cycles=2", "--set", "output.png=[\"pressure\",\"porosity\"]", "--quiet", "-o"])
+        .arg(&h5)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let s = scene(&["resolution.cppr=1"]);
+    let [nx, ny] = s.grid.cells.map(|n| n as usize);
+    let k = mesoshock::output::png::scale_for(nx, ny);
+    for field in ["pressure", "porosity"] {
+        for index in [0, 1] {
+            let p = dir.path().join(format!("tiny_{field}_{index:06}.png"));
+            let (w, h, rgb) = decode(&p);
+            assert!(w as usize > nx * k + 16, "colour bar and labels right of the map: {w}");
+            assert!(h as usize >= ny * k);
+            // the colour bar's top and bottom are the map's ends
+            let px = |x: usize, y: usize| &rgb[3 * (y * w as usize + x)..3 * (y * w as usize + x) + 3];
+            let bar = nx * k + 8 + 4;
+            assert_eq!(px(bar, 0), mesoshock::output::png::viridis(1.0));
+            assert_eq!(px(bar, h as usize - 1), mesoshock::output::png::viridis(0.0));
+        }
+    }
+    let e = bin().arg("check").arg(reference()).args(["--set", "output.png=[\"presure\"]"]).output().unwrap();
+    assert_eq!(e.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&e.stderr).contains("output.png.0"));
+}
