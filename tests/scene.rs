@@ -170,6 +170,11 @@ fn required_set_keys_change_what_they_should() {
     let s = scene(&["cover.thickness=2e-3"]);
     let c = meso(&s).plate("cover").unwrap();
     assert_eq!((c.thickness(), c.derived), (2e-3, false));
+    let e = load_scene(&reference(), &["cover.thickness=0.5e-3".into()]).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("cover.thickness"));
+    assert!(e.message.contains("thinner than the largest chondrule diameter"), "{e}");
+    let e = load_scene(&reference(), &["matrix.porosity=1.2".into()]).unwrap_err();
+    assert_eq!(e.key.as_deref(), Some("matrix.porosity"));
     let e = load_scene(&reference(), &["impact.velocty=1".into()]).unwrap_err();
     assert!(e.to_string().contains("did you mean `velocity`?"), "{e}");
 }

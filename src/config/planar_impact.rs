@@ -408,6 +408,9 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
         return Err(err("chondrules.material", format!("value \"{}\": allowed are \"dunite\" and \"serpentine\"", spec.chondrules.material)));
     }
     let porosity = PorositySpec { porosity: m.porosity, kappa: m.kappa, eps_e: m.eps_e, alpha_x: m.alpha_x, chi: m.chi };
+    if !(m.porosity.is_finite() && (0.0..1.0).contains(&m.porosity)) {
+        return Err(err("matrix.porosity", format!("value {}: must lie in [0, 1) (the initial pore volume fraction)", m.porosity)));
+    }
     crate::porosity::EpsAlpha::from_porosity(m.porosity, m.eps_e, m.kappa, m.alpha_x, m.chi).map_err(|e| err("matrix", e))?;
     let [d_min, d_max] = spec.chondrules.diameter;
     if !(d_min.is_finite() && d_min > 0.0 && d_max.is_finite() && d_max >= d_min) {
@@ -501,7 +504,10 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
         matrix_abundance: a_mi,
         seed: spec.seed,
     })
-    .map_err(|e| err(if e.abundance { "sample.matrix_abundance" } else { "chondrules.diameter" }, e.message))?;
+    .map_err(|e| match e.thin_plate {
+        Some(plate) => err(&format!("{plate}.thickness"), e.message),
+        None => err("sample.matrix_abundance", e.message),
+    })?;
     for (p, a) in plates.iter_mut().zip(&packing.matrix_abundance) {
         p.matrix_abundance = *a;
     }

@@ -58,12 +58,13 @@ pub struct Packing {
     pub matrix_abundance: Vec<f64>,
 }
 
-/// Why a request cannot be packed; `abundance` is true when it is the abundance
-/// that is too low (otherwise a plate is too thin for the diameters).
+/// Why a request cannot be packed: the abundance is too low to pack, or a plate is
+/// too thin for the diameters.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PackError {
     pub message: String,
-    pub abundance: bool,
+    /// The plate that is too thin; None when the abundance cannot be packed.
+    pub thin_plate: Option<&'static str>,
 }
 
 fn disk_area(d: f64) -> f64 {
@@ -181,7 +182,7 @@ pub fn pack(req: &PackRequest) -> Result<Packing, PackError> {
         if a < 1.0 && thickness < d_max {
             return Err(PackError {
                 message: format!("the {name} plate is {thickness:.4e} m thick, thinner than the largest chondrule diameter {d_max:.4e} m"),
-                abundance: false,
+                thin_plate: Some(name),
             });
         }
         let mut rng = ChaCha8Rng::seed_from_u64(req.seed);
@@ -210,7 +211,7 @@ pub fn pack(req: &PackRequest) -> Result<Packing, PackError> {
                          (random placement stalled at {:.3} after {failures} disk(s) found no room); ask for a larger abundance",
                         1.0 - solid / area
                     ),
-                    abundance: true,
+                    thin_plate: None,
                 });
             }
             let mut smaller = Vec::new();
