@@ -516,13 +516,10 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
     let melt = if m.material == "serpentine" { 1098.0 } else { 1373.0 };
     let strength = |preset: &str, s: &Option<StrengthSpec>, key: &str, melt: Option<f64>| -> Result<StrengthSpec, SceneError> {
         let mut s = s.clone().unwrap_or_default();
-        if let Some(p) = &s.preset {
-            if p != preset {
-                return Err(err(
-                    &format!("{key}.strength.preset"),
-                    format!("value \"{p}\": the {key} always uses the \"{preset}\" preset; override single keys"),
-                ));
-            }
+        if let Some(p) = &s.preset
+            && p != preset
+        {
+            return Err(err(&format!("{key}.strength.preset"), format!("value \"{p}\": the {key} always uses the \"{preset}\" preset; override single keys")));
         }
         s.preset = Some(preset.into());
         if s.melt_temperature.is_none() {
