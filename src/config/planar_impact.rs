@@ -320,6 +320,8 @@ pub struct Plate {
     pub derived: bool,
     /// Achieved matrix abundance of the plate (fraction).
     pub matrix_abundance: f64,
+    /// Drawn chondrules that found no room and were replaced by smaller ones.
+    pub replaced: usize,
 }
 
 impl Plate {
@@ -492,10 +494,10 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
     let x_lo = x_hi - nx as f64 * dx;
 
     let mut plates = vec![
-        Plate { name: "flyer", x: [-l_f, 0.0], derived: flyer_given.is_none(), matrix_abundance: 0.0 },
-        Plate { name: "cover", x: [0.0, l_c], derived: cover_given.is_none(), matrix_abundance: 0.0 },
-        Plate { name: "sample", x: [l_c, x_s], derived: sample_given.is_none(), matrix_abundance: 0.0 },
-        Plate { name: "buffer", x: [x_s, x_hi], derived: buffer_given.is_none(), matrix_abundance: 0.0 },
+        Plate { name: "flyer", x: [-l_f, 0.0], derived: flyer_given.is_none(), matrix_abundance: 0.0, replaced: 0 },
+        Plate { name: "cover", x: [0.0, l_c], derived: cover_given.is_none(), matrix_abundance: 0.0, replaced: 0 },
+        Plate { name: "sample", x: [l_c, x_s], derived: sample_given.is_none(), matrix_abundance: 0.0, replaced: 0 },
+        Plate { name: "buffer", x: [x_s, x_hi], derived: buffer_given.is_none(), matrix_abundance: 0.0, replaced: 0 },
     ];
     let packing = crate::setup::inclusions::pack(&crate::setup::inclusions::PackRequest {
         plates: plates.iter().map(|p| (p.name, p.x)).collect(),
@@ -508,8 +510,9 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
         Some(plate) => err(&format!("{plate}.thickness"), e.message),
         None => err("sample.matrix_abundance", e.message),
     })?;
-    for (p, a) in plates.iter_mut().zip(&packing.matrix_abundance) {
-        p.matrix_abundance = *a;
+    for (k, p) in plates.iter_mut().enumerate() {
+        p.matrix_abundance = packing.matrix_abundance[k];
+        p.replaced = packing.replaced[k];
     }
     let a_sample = packing.matrix_abundance[2];
 

@@ -14,7 +14,8 @@
 //! along x; if all overlap, a lattice of candidate positions (spacing d_min/4, random
 //! offset, scanned from a random start) is searched for a free one; a disk that still
 //! finds no room is replaced by smaller ones of the same total area drawn in
-//! [d_min, d). After [`MAX_FAILURES`] such replacements per plate, or when a
+//! [d_min, d) (the remainder below one d_min disk carried on to the next replacement,
+//! so the bound on the achieved A_mi holds). After [`MAX_FAILURES`] such replacements per plate, or when a
 //! d_min disk finds no room, the request cannot be packed and is refused.
 //!
 //! Overlap (centre distance < r_1 + r_2, with the y separation taken modulo W) is
@@ -51,11 +52,14 @@ pub struct PackRequest {
     pub seed: u64,
 }
 
-/// The placed disks and the achieved matrix abundance of each plate.
+/// The placed disks, the achieved matrix abundance of each plate, and how many drawn
+/// disks of each plate found no room and were replaced by smaller ones (which skews
+/// the size distribution towards d_min when it is not 0).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Packing {
     pub disks: Vec<Inclusion>,
     pub matrix_abundance: Vec<f64>,
+    pub replaced: Vec<usize>,
 }
 
 /// Why a request cannot be packed: the abundance is too low to pack, or a plate is
@@ -71,9 +75,9 @@ fn disk_area(d: f64) -> f64 {
     0.25 * PI * d * d
 }
 
-/// Diameters in [d_lo, d_hi] of total area `target` (less a remainder below one
-/// d_lo disk), the last one sized to fill exactly.
-fn draw(rng: &mut ChaCha8Rng, target: f64, d_lo: f64, d_hi: f64, out: &mut Vec<f64>) {
+/// Diameters in [d_lo, d_hi] of total area `target` less a remainder below one d_lo
+/// disk, the last one sized to fill exactly; returns the remainder (m²).
+fn draw(rng: &mut ChaCha8Rng, target: f64, d_lo: f64, d_hi: f64, out: &mut Vec<f64>) -> f64 {
     let a_min = disk_area(d_lo);
     let mut filled = 0.0;
     while target - filled >= a_min {
@@ -81,11 +85,12 @@ fn draw(rng: &mut ChaCha8Rng, target: f64, d_lo: f64, d_hi: f64, out: &mut Vec<f
         let d = if d_hi > d_lo { rng.random_range(d_lo..d_hi) } else { d_lo };
         if disk_area(d) > deficit {
             out.push((4.0 * deficit / PI).sqrt().clamp(d_lo, d_hi));
-            return;
+            return 0.0;
         }
         out.push(d);
         filled += disk_area(d);
     }
+    target - filled
 }
 
 /// Disks placed so far in one plate, bucketed.
@@ -177,6 +182,7 @@ pub fn pack(req: &PackRequest) -> Result<Packing, PackError> {
     let a = req.matrix_abundance;
     let mut disks = Vec::new();
     let mut abundance = Vec::new();
+    let mut replaced = Vec::new();
     for (p, &(name, x)) in req.plates.iter().enumerate() {
         let thickness = x[1] - x[0];
         if a < 1.0 && thickness < d_max {
@@ -189,7 +195,9 @@ pub fn pack(req: &PackRequest) -> Result<Packing, PackError> {
         rng.set_stream(p as u64);
         let area = thickness * w;
         let mut list = Vec::new();
-        draw(&mut rng, (1.0 - a) * area, d_min, d_max, &mut list);
+        // Area still to place after the draws: a replaced disk's remainder is carried
+        // into the next replacement, so that replacements do not add up to a bias.
+        let mut carry = draw(&mut rng, (1.0 - a) * area, d_min, d_max, &mut list);
         list.sort_by(|a, b| b.total_cmp(a));
         let mut queue: std::collections::VecDeque<f64> = list.into();
         let mut hash = Hash::new(x, w, d_max);
@@ -215,13 +223,14 @@ pub fn pack(req: &PackRequest) -> Result<Packing, PackError> {
                 });
             }
             let mut smaller = Vec::new();
-            draw(&mut rng, disk_area(d), d_min, d, &mut smaller);
+            carry = draw(&mut rng, disk_area(d) + carry, d_min, d, &mut smaller);
             queue.extend(smaller);
             queue.make_contiguous().sort_by(|a, b| b.total_cmp(a));
         }
         abundance.push(1.0 - solid / area);
+        replaced.push(failures);
     }
-    Ok(Packing { disks, matrix_abundance: abundance })
+    Ok(Packing { disks, matrix_abundance: abundance, replaced })
 }
 
 #[cfg(test)]

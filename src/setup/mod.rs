@@ -396,12 +396,13 @@ fn describe_mesoscale(o: &mut String, m: &crate::config::Mesoscale, g: &Grid) {
         let n = m.disks.iter().filter(|d| m.plates[d.plate].name == p.name).count();
         let _ = writeln!(
             o,
-            "plate      {:<6} x ∈ [{:.4e}, {:.4e}] m, thickness {:.4e} m ({}), {n} chondrules, matrix abundance {:.4}",
+            "plate      {:<6} x ∈ [{:.4e}, {:.4e}] m, thickness {:.4e} m ({}), {n} chondrules ({} replaced by smaller ones for lack of room), matrix abundance {:.4}",
             p.name,
             p.x[0],
             p.x[1],
             p.thickness(),
             if p.derived { "derived" } else { "given" },
+            p.replaced,
             p.matrix_abundance
         );
     }
