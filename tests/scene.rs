@@ -232,7 +232,12 @@ fn initial_state_is_fast_and_at_300_kelvin() {
     let alpha0 = 1.0 / (1.0 - 0.7);
     assert!((m.eos[0].temperature(alpha0 * m.rho0[0][km], m.e0[0][km]) - 300.0).abs() < 0.5);
     assert!((m.eos[1].temperature(m.rho0[1][kc], m.e0[1][kc]) - 300.0).abs() < 0.5);
-    assert!((m.rho0[1][kc] - 3320.0).abs() < 1e-9);
+    assert!((m.rho0[1][kc] - 3320.0).abs() < 1.0, "{}", m.rho0[1][kc]);
+    assert!((m.rho0[0][km] * alpha0 - m.rho0[1][kc]).abs() < 1e-9, "the matrix solid at the chondrule density");
+    // near the tables' reference pressure of 1e5 Pa, not the 5 MPa of ρ_ref at 300 K
+    let (pc, _) = m.eos[1].pressure_sound(m.rho0[1][kc], m.e0[1][kc]);
+    let (ps, _) = m.eos[0].pressure_sound(alpha0 * m.rho0[0][km], m.e0[0][km]);
+    assert!((pc - 1e5).abs() < 1e4 && (ps - 1e5).abs() < 1e4, "P_chondrule {pc} Pa, P_matrix solid {ps} Pa");
     // the chondrule volume in the sample's cells matches the disks' area
     let meso = meso(&s);
     let p = meso.plate("sample").unwrap();

@@ -42,11 +42,15 @@
 //! u_p = v_i/2, strength neglected.
 //!
 //! # Initial state
-//! Everything starts at 300 K: each material is given its table's specific internal
-//! energy at (ρ_s0, 300 K), where ρ_s0 is the table's reference density, and the
-//! matrix the bulk density ρ_s0/α_0 (its solid at ρ_s0). Setting the energy rather than
-//! a pressure avoids inverting P(ρ, T) along the isochore, whose root for a porous
-//! state (P_s = α_0 P) is not the 300 K one in general.
+//! Everything starts at rest (the flyer at v_i) at T = 300 K and the table's reference
+//! pressure P_ref (10⁵ Pa for the shipped tables): the solid density ρ_300 solves
+//! P(ρ, 300 K) = P_ref on the table's 300 K isotherm (bisection; the table's
+//! reference density ρ_ref is stated at T_ref = 298 K, where 300 K would add
+//! Γ ρ c_v ΔT ≈ 5 MPa), each material gets the specific internal energy
+//! e(ρ_300, 300 K) and the density ρ_300, the matrix the bulk density ρ_300/α_0 (its
+//! solid at ρ_300; bulk pressure P_ref/α_0). The energy is given rather than the
+//! pressure because set-up would invert P for a porous state at P_s = α_0 P, which is
+//! not the 300 K state.
 
 use super::{
     Boundaries, BoundaryKind, BoundarySpec, Disk, EosSpec, GridSpec, InitialSpec, MaterialSpec, Numerics, OutputSpec, PorositySpec, Rect, RegionSpec, Scene,
@@ -547,14 +551,14 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
             strength: Some(strength("chondrule", &spec.chondrules.strength, "chondrules", None)?),
         },
     ];
-    let e300 = |t: &crate::eos::table::TableEos| t.state_rt(t.reference().1, T_INITIAL).1;
-    let (e_m, e_c) = (e300(&matrix_table), e300(&chondrule_table));
-    let rho_c = chondrule_table.reference().1;
+    let (rho_m, e_m) = initial_solid(&matrix_table);
+    let (rho_c, e_c) = initial_solid(&chondrule_table);
+    let alpha0 = 1.0 / (1.0 - m.porosity);
     let state = |material: &str, v: f64| -> StateSpec {
         let chondrule = material == "chondrule";
         StateSpec {
             material: material.into(),
-            density: chondrule.then_some(rho_c),
+            density: Some(if chondrule { rho_c } else { rho_m / alpha0 }),
             pressure: None,
             internal_energy: Some(if chondrule { e_c } else { e_m }),
             velocity: [v, 0.0],
@@ -622,6 +626,25 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
         output,
         mesoscale: Some(meso),
     })
+}
+
+/// Solid density ρ_300 with P(ρ_300, 300 K) = P_ref, and e(ρ_300, 300 K) (module
+/// docs); the table's reference density if the isotherm does not cross P_ref within
+/// ±10 % of it.
+pub fn initial_solid(t: &crate::eos::table::TableEos) -> (f64, f64) {
+    let (_, rho_ref, p_ref) = t.reference();
+    let f = |rho: f64| t.state_rt(rho, T_INITIAL).0 - p_ref;
+    let (mut lo, mut hi) = (0.9 * rho_ref, 1.1 * rho_ref);
+    let rho = if f(lo) < 0.0 && f(hi) > 0.0 {
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if f(mid) < 0.0 { lo = mid } else { hi = mid }
+        }
+        0.5 * (lo + hi)
+    } else {
+        rho_ref
+    };
+    (rho, t.state_rt(rho, T_INITIAL).1)
 }
 
 /// Shock speed U and Lagrangian release speed c_L = c ρ/ρ_00 (m/s) of the symmetric
