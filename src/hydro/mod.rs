@@ -317,12 +317,24 @@ impl Solver {
     /// The stable time step of the current state (before growth caps), and its cell.
     pub fn stable_dt(&mut self) -> (f64, (isize, isize)) {
         self.stage_eos();
-        if let Some(t) = self.materials.as_ref().and_then(|m| m.stress.as_ref()) {
-            // With strength the time step takes the longitudinal speed c_L² = c² + 4G/(3ρ).
+        if let Some(m) = self.materials.as_ref().filter(|m| m.stress.is_some()) {
+            // With strength the time step takes the longitudinal speed of the strong
+            // materials present, c_L² = c² + 4G/(3ρ) with each material's own G and ρ
+            // from the current state (a modulus kept from the last stress update could
+            // meet the density of a cell the material has just left).
             let g = &self.state.grid;
-            let rho = &self.state.density0;
+            let params = &m.stress.as_ref().expect("strength").params;
             kernel::par_update(g, &mut self.state.soundspeed, (0, g.nx as isize - 1), (0, g.ny as isize - 1), |k, c| {
-                if rho[k] > 0.0 { (c * c + 4.0 * t.shear[k] / (3.0 * rho[k])).sqrt() } else { c }
+                let mut fastest = c;
+                for (n, p) in params.iter().enumerate() {
+                    let Some(p) = p else { continue };
+                    if m.vf0[n][k] > materials::F_EPS && m.rho0[n][k] > 0.0 {
+                        let cm = m.c[n][k];
+                        let shear = crate::strength::shear_modulus(m.rho0[n][k] * cm * cm, p.poisson);
+                        fastest = fastest.max((cm * cm + 4.0 * shear / (3.0 * m.rho0[n][k])).sqrt());
+                    }
+                }
+                fastest
             });
         }
         let s = &mut self.state;

@@ -24,8 +24,6 @@ pub struct StressState {
     pub damage: Vec<f64>,
     /// Accumulated plastic strain (the strength module's equivalent measure).
     pub plastic: Vec<f64>,
-    /// Cell shear modulus of the last update (Pa), for the time step.
-    pub shear: Vec<f64>,
     /// Strength parameters per material (None: no strength).
     pub params: Vec<Option<StrengthParams>>,
     tmp: [Vec<f64>; 6],
@@ -34,7 +32,7 @@ pub struct StressState {
 impl StressState {
     pub fn new(g: &Grid, params: Vec<Option<StrengthParams>>) -> Self {
         let z = || vec![0.0; g.len()];
-        Self { sxx: z(), syy: z(), sxy: z(), szz: z(), damage: z(), plastic: z(), shear: z(), params, tmp: [z(), z(), z(), z(), z(), z()] }
+        Self { sxx: z(), syy: z(), sxy: z(), szz: z(), damage: z(), plastic: z(), params, tmp: [z(), z(), z(), z(), z(), z()] }
     }
 
     /// The trial-and-return update over interior cells with the velocities `u`, `v`.
@@ -86,23 +84,6 @@ impl StressState {
         std::mem::swap(&mut self.szz, t3);
         std::mem::swap(&mut self.damage, t4);
         std::mem::swap(&mut self.plastic, t5);
-        // Shear modulus for the time step.
-        let shear = &mut self.shear;
-        for j in 0..g.ny as isize {
-            for i in 0..g.nx as isize {
-                let k = g.c(i, j);
-                let mut gc = 0.0;
-                for (m, p) in self.params.iter().enumerate() {
-                    if let Some(p) = p {
-                        let f = mats.vf0[m][k];
-                        if f > F_EPS {
-                            gc += f * strength::shear_modulus(mats.rho0[m][k] * mats.c[m][k] * mats.c[m][k], p.poisson);
-                        }
-                    }
-                }
-                shear[k] = gc;
-            }
-        }
     }
 
     /// Stress power over the step, s : ε̇(ū) V Δt (J/m per cell), with ū the
