@@ -5,6 +5,7 @@ use crate::config::Scene;
 use crate::hydro::{Solver, Totals};
 use crate::output::hdf5::{Centring, DiagnosticsSeries, FieldData, OutputError, Provenance, RunSummary, RunWriter, Snapshot};
 use crate::output::progress::Progress;
+use crate::output::tracers as tracer_output;
 use crate::setup;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
@@ -204,6 +205,14 @@ fn write_snapshot(w: &mut RunWriter, s: &mut Solver, index: usize, diag: &Diagno
     w.write_snapshot(&snap, diag)
 }
 
+/// One history sample of the tracers, if the run has them.
+fn sample_tracers(w: &RunWriter, s: &Solver) -> Result<(), OutputError> {
+    match &s.tracers {
+        Some(t) => tracer_output::append_sample(w, t, s.state.time),
+        None => Ok(()),
+    }
+}
+
 /// Clamped table lookups of the run's equations of state (each table counted once).
 fn solver_clamps(s: &Solver) -> u64 {
     let mut seen: Vec<String> = Vec::new();
@@ -239,6 +248,10 @@ pub fn run(scene: &Scene, scene_path: &Path, scene_text: &str, opts: &RunOptions
     };
     let mut writer = RunWriter::create(&opts.output, &prov, &g.x_nodes(), &g.y_nodes(), opts.force)?;
     let png = PngOutput { stem: opts.output.with_extension(""), fields: &scene.output.png };
+    if let (Some(t), Some(m)) = (&solver.tracers, &solver.materials) {
+        tracer_output::write_table(&writer, t, &m.names, &setup::plate_names(scene))?;
+    }
+    let sample_every = scene.tracers.as_ref().map_or(u64::MAX, |t| t.sample_every);
     let stages: Vec<&'static str> = solver.stages().iter().map(|s| s.name()).collect();
     if opts.progress {
         eprintln!("mesoshock: stages: {}", stages.join(" → "));
@@ -264,6 +277,7 @@ pub fn run(scene: &Scene, scene_path: &Path, scene_text: &str, opts: &RunOptions
     let mut compute_seconds = 0.0;
     let outcome: Result<(), (String, Option<i32>)> = pool.install(|| {
         write_snapshot(&mut writer, &mut solver, 0, &diag, &png).map_err(|e| (e.to_string(), None))?;
+        sample_tracers(&writer, &solver).map_err(|e| (e.to_string(), None))?;
         let mut next = 1;
         let mut ke_loss_since = 0.0;
         while next < times.len() {
@@ -295,6 +309,9 @@ pub fn run(scene: &Scene, scene_path: &Path, scene_text: &str, opts: &RunOptions
                 ke_loss_since = 0.0;
             }
             progress.update(solver.state.cycle, solver.state.time, info.dt);
+            if at_output || solver.state.cycle % sample_every == 0 {
+                sample_tracers(&writer, &solver).map_err(|e| (e.to_string(), None))?;
+            }
             if at_output {
                 write_snapshot(&mut writer, &mut solver, next, &diag, &png).map_err(|e| (e.to_string(), None))?;
                 next += 1;
@@ -319,6 +336,9 @@ pub fn run(scene: &Scene, scene_path: &Path, scene_text: &str, opts: &RunOptions
         eos_clamps: solver_clamps(&solver),
         void_insertions: solver.materials.as_ref().map_or(0, |m| m.void_insertions),
     };
+    if let Some(t) = &solver.tracers {
+        tracer_output::finish(&writer, t, outcome.is_ok())?;
+    }
     match outcome {
         Ok(()) => {
             let path = writer.finish(&summary, &diag)?;

@@ -126,3 +126,39 @@ fn material_flux_tracers_stay_in_their_material() {
     assert!(share[1] < 1e-3, "material method: {}", share[1]);
     assert!(share[1] <= share[0], "material {} vs velocity {}", share[1], share[0]);
 }
+
+/// A run with `[tracers]` writes the tracer table, 2-D (time × tracer) histories whose
+/// rows are the samples, and peaks no lower than any sampled value.
+#[test]
+fn run_file_holds_tracer_table_histories_and_peaks() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = dir.path().join("chondrules.toml");
+    let text = CHONDRULES.replace("end = 1.0", "end = 4.0e-7") + "[tracers]\nmethod = \"material\"\nsample_every = 20\n";
+    std::fs::write(&scene, text).unwrap();
+    let out_path = dir.path().join("t.h5");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_mesoshock")).arg("run").arg(&scene).args(["--quiet", "-o"]).arg(&out_path).output().unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let f = hdf5_reader::Hdf5File::open(&out_path).unwrap();
+    let read = |path: &str| -> Vec<f64> {
+        let ds = f.dataset(path).unwrap();
+        let n: usize = ds.shape().iter().product::<u64>() as usize;
+        let mut v = vec![0.0f64; n];
+        ds.read_into(&mut v).unwrap();
+        v
+    };
+    let n = read("/tracers/x0").len();
+    assert_eq!(n, 120 * 60, "one tracer per cell");
+    let time = read("/tracers/history/time");
+    let hist = f.dataset("/tracers/history/pressure").unwrap();
+    assert_eq!(hist.shape(), [time.len() as u64, n as u64]);
+    assert!(time.len() >= 3 && time[0] == 0.0 && time.windows(2).all(|w| w[1] > w[0]));
+    let p = read("/tracers/history/pressure");
+    let peak = read("/tracers/peak/pressure");
+    for k in 0..n {
+        let sampled = (0..time.len()).map(|r| p[r * n + k]).filter(|x| x.is_finite()).fold(f64::NEG_INFINITY, f64::max);
+        assert!(peak[k] >= sampled, "tracer {k}: peak {} below a sample {sampled}", peak[k]);
+    }
+    assert!(peak.iter().cloned().fold(0.0, f64::max) > 1e9, "the shock reached the tracers");
+    let mass = read("/tracers/mass");
+    assert!(mass.iter().all(|&m| m > 0.0));
+}

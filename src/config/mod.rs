@@ -38,10 +38,45 @@ pub struct Scene {
     pub initial: InitialSpec,
     #[serde(default)]
     pub output: OutputSpec,
+    /// Lagrangian tracers (none unless asked for).
+    #[serde(default)]
+    pub tracers: Option<TracerSpec>,
     /// What a planar-impact mesoscale scene (top-level `[impact]` table) derived:
     /// plates, chondrules, abundances; None for an ordinary scene.
     #[serde(skip)]
     pub mesoscale: Option<Mesoscale>,
+}
+
+/// Lagrangian tracers (METHOD.md §4): `[tracers]` in a scene, `tracers.*` in a
+/// planar-impact scene (where they are on by default).
+#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct TracerSpec {
+    /// `"material"` (material-flux motion, METHOD.md §4; the default) or
+    /// `"velocity"` (bilinear node velocity).
+    #[serde(default = "default_tracer_method")]
+    pub method: String,
+    /// Lattice spacing [sx, sy] (m); default one tracer per cell, at its centre.
+    #[serde(default)]
+    pub spacing: Option<[f64; 2]>,
+    /// Histories are sampled every this many cycles (and at every snapshot); peaks
+    /// are taken every cycle regardless.
+    #[serde(default = "default_sample_every")]
+    pub sample_every: u64,
+}
+
+impl Default for TracerSpec {
+    fn default() -> Self {
+        Self { method: default_tracer_method(), spacing: None, sample_every: default_sample_every() }
+    }
+}
+
+fn default_tracer_method() -> String {
+    "material".into()
+}
+
+fn default_sample_every() -> u64 {
+    10
 }
 
 /// The fixed Eulerian grid.

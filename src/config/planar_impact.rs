@@ -293,25 +293,7 @@ impl Default for MesoTimeSpec {
     }
 }
 
-/// Lagrangian tracers (parsed and kept for the tracer stage).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct TracerSpec {
-    /// `"material"` (material-flux motion, METHOD.md §4) or `"velocity"` (bilinear
-    /// node velocity).
-    #[serde(default = "default_tracer_method")]
-    pub method: String,
-}
-
-impl Default for TracerSpec {
-    fn default() -> Self {
-        Self { method: default_tracer_method() }
-    }
-}
-
-fn default_tracer_method() -> String {
-    "material".into()
-}
+pub use super::TracerSpec;
 
 /// One plate of the stack.
 #[derive(Clone, Debug, PartialEq)]
@@ -624,6 +606,7 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
         materials,
         initial: InitialSpec { background: void, regions, energy_deposits: Vec::new() },
         output,
+        tracers: Some(spec.tracers.clone()),
         mesoscale: Some(meso),
     })
 }

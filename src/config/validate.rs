@@ -158,6 +158,18 @@ pub fn validate(s: &Scene) -> Check {
         finite(&format!("{key}.centre"), &d.centre)?;
     }
 
+    if let Some(tr) = &s.tracers {
+        if tr.method != "material" && tr.method != "velocity" {
+            return fail("tracers.method", format!("value \"{}\": allowed are \"material\" and \"velocity\"", tr.method));
+        }
+        if let Some([sx, sy]) = tr.spacing {
+            positive("tracers.spacing.0", sx)?;
+            positive("tracers.spacing.1", sy)?;
+        }
+        if tr.sample_every == 0 {
+            return fail("tracers.sample_every", "value 0 must be ≥ 1 (cycles between samples)");
+        }
+    }
     let o = &s.output;
     for (i, &tt) in o.times.iter().enumerate() {
         if !(tt.is_finite() && tt >= 0.0 && tt <= t.end) {

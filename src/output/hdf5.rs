@@ -530,7 +530,7 @@ impl RunWriter {
 
     /// Opens the `.partial` file for editing, stages `stage` on its root,
     /// commits and closes it. The file is held open only for this call.
-    fn edit(&self, action: &str, stage: impl FnOnce(&Group) -> Result<(), hdf5_pure::Error>) -> Result<(), OutputError> {
+    pub(crate) fn edit(&self, action: &str, stage: impl FnOnce(&Group) -> Result<(), hdf5_pure::Error>) -> Result<(), OutputError> {
         let err = |source| OutputError::Hdf5 { path: self.partial_path.clone(), action: action.to_string(), source };
         let file = open_for_edit(&self.partial_path).map_err(err)?;
         {

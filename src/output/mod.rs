@@ -3,4 +3,5 @@
 pub mod hdf5;
 pub mod png;
 pub mod progress;
+pub mod tracers;
 pub mod xdmf;

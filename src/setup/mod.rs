@@ -8,6 +8,7 @@ use crate::grid::Grid;
 use crate::hydro::materials::MaterialState;
 use crate::hydro::{Direction, Params, Solver};
 use crate::state::State;
+use crate::tracers::{Motion, Tracers};
 
 pub mod inclusions;
 
@@ -195,6 +196,7 @@ fn material_index(scene: &Scene, spec: &StateSpec) -> Option<usize> {
 pub fn is_multi_material(scene: &Scene) -> bool {
     let void = |st: &StateSpec| st.material == crate::config::VOID;
     scene.materials.len() > 1
+        || scene.tracers.is_some()
         || scene.materials.iter().any(|m| m.porosity.is_some() || m.strength.is_some())
         || void(&scene.initial.background)
         || scene.initial.regions.iter().any(|r| void(&r.state))
@@ -341,7 +343,25 @@ pub fn solver(scene: &Scene) -> Solver {
     let g = grid(scene);
     let eos: Vec<Eos> = scene.materials.iter().map(|m| eos(&m.eos, &scene.base_dir)).collect();
     let (state, mats) = initial_state(scene, &g, &eos);
-    Solver::new(state, eos[0].clone(), mats, Boundaries::from_scene(&scene.boundary), params(scene))
+    let mut solver = Solver::new(state, eos[0].clone(), mats, Boundaries::from_scene(&scene.boundary), params(scene));
+    if let Some(spec) = &scene.tracers {
+        let motion = if spec.method == "velocity" { Motion::Velocity } else { Motion::Material };
+        let mats = solver.materials.as_ref().expect("a scene with tracers runs the per-material path");
+        let plates = scene.mesoscale.as_ref().map(|m| m.plates.clone()).unwrap_or_default();
+        let plate_of = |x: f64, _y: f64| plates.iter().position(|p| x >= p.x[0] && x < p.x[1]).map_or(0, |n| n as u8 + 1);
+        let tracers = Tracers::place(&g, mats, spec.spacing, motion, plate_of);
+        solver.set_tracers(tracers);
+    }
+    solver
+}
+
+/// Names of the tracer plate indices of a scene: "none" (0), then its plates.
+pub fn plate_names(scene: &Scene) -> Vec<&'static str> {
+    let mut names = vec!["none"];
+    if let Some(m) = &scene.mesoscale {
+        names.extend(m.plates.iter().map(|p| p.name));
+    }
+    names
 }
 
 /// The derived set-up of a scene, as `mesoshock check` prints it.

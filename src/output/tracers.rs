@@ -1,0 +1,137 @@
+//! Tracers in the HDF5 run file (layout in the README):
+//!
+//! ```text
+//! /tracers            id, material, plate, x0, y0 (m), volume0 (m²/m), mass (kg/m);
+//!                     attrs count, method, material_names, plate_names
+//! /tracers/history    time (nt) s; x, y (m), pressure (Pa), temperature (K),
+//!                     porosity (nt, n): one row per sample, chunked and compressed
+//! /tracers/peak       pressure, time_of_peak_pressure, temperature,
+//!                     time_of_peak_temperature (n); /tracers/volume (n) at the end
+//! ```
+//!
+//! During the run each history quantity streams into a 1-D dataset
+//! `/tracers/stream/<q>` (time-major, n values per sample, appended at every sample,
+//! so memory does not grow with the run); when the run ends each stream becomes the
+//! 2-D `/tracers/history/<q>`, one quantity at a time. A run stopped part-way keeps
+//! the streams (reshape to (nt, n)) with the peaks so far.
+
+use super::hdf5::{OutputError, RunWriter};
+use crate::tracers::Tracers;
+use hdf5_pure::{AttrValue, Group, MaxExtent};
+
+/// History quantities: (name, unit).
+const HISTORY: [(&str, &str); 5] = [("x", "m"), ("y", "m"), ("pressure", "Pa"), ("temperature", "K"), ("porosity", "1")];
+
+fn stream_chunk(n: usize) -> u64 {
+    n.clamp(1024, 1 << 20) as u64
+}
+
+/// Writes the tracer table and creates the empty history streams.
+pub fn write_table(w: &RunWriter, t: &Tracers, material_names: &[String], plate_names: &[&str]) -> Result<(), OutputError> {
+    let n = t.len();
+    w.edit("writing the tracer table", |root| {
+        root.create_group_with("tracers", |g| {
+            g.set_attr("count", AttrValue::I64(n as i64));
+            g.set_attr("method", AttrValue::String(t.motion.name().into()));
+            g.set_attr("material_names", AttrValue::String(material_names.join(",")));
+            g.set_attr("plate_names", AttrValue::String(plate_names.join(",")));
+        })?;
+        let ints = |v: Vec<i64>| v;
+        int_dataset(root, "tracers/id", &ints((0..n as i64).collect()), "1")?;
+        int_dataset(root, "tracers/material", &t.material.iter().map(|&m| m as i64).collect::<Vec<_>>(), "index into material_names")?;
+        int_dataset(root, "tracers/plate", &t.plate.iter().map(|&p| p as i64).collect::<Vec<_>>(), "index into plate_names")?;
+        for (name, data, unit) in
+            [("x0", &t.x0, "m"), ("y0", &t.y0, "m"), ("volume0", &t.volume0, "m^2 per m of depth"), ("mass", &t.mass, "kg per m of depth")]
+        {
+            f64_dataset(root, &format!("tracers/{name}"), data, unit)?;
+        }
+        root.create_group("tracers/stream")?;
+        root.create_dataset("tracers/stream/time", |b| {
+            b.with_f64_data(&[]).with_shape(&[0]).with_maxshape(&[MaxExtent::Unlimited]).with_chunks(&[256]).set_attr("units", AttrValue::String("s".into()));
+        })?;
+        for (q, unit) in HISTORY {
+            root.create_dataset(&format!("tracers/stream/{q}"), |b| {
+                b.with_f64_data(&[])
+                    .with_shape(&[0])
+                    .with_maxshape(&[MaxExtent::Unlimited])
+                    .with_chunks(&[stream_chunk(n)])
+                    .with_shuffle()
+                    .with_deflate(1)
+                    .set_attr("units", AttrValue::String(unit.into()))
+                    .set_attr("layout", AttrValue::String(format!("time-major: reshape to (-1, {n})")));
+            })?;
+        }
+        Ok(())
+    })
+}
+
+/// Appends one sample (model time `time`) of every tracer's history.
+pub fn append_sample(w: &RunWriter, t: &Tracers, time: f64) -> Result<(), OutputError> {
+    w.edit("appending a tracer sample", |root| {
+        root.dataset("tracers/stream/time")?.append_staged(|a| {
+            a.append(&[time]);
+        })?;
+        for (q, data) in [("x", &t.x), ("y", &t.y), ("pressure", &t.pressure), ("temperature", &t.temperature), ("porosity", &t.porosity)] {
+            root.dataset(&format!("tracers/stream/{q}"))?.append_staged(|a| {
+                a.append(data);
+            })?;
+        }
+        Ok(())
+    })
+}
+
+/// Writes the peaks and final volumes; when `complete`, turns each stream into the
+/// 2-D `/tracers/history/<q>` (nt, n).
+pub fn finish(w: &RunWriter, t: &Tracers, complete: bool) -> Result<(), OutputError> {
+    w.edit("writing the tracer peaks", |root| {
+        root.create_group("tracers/peak")?;
+        for (name, data, unit) in [
+            ("pressure", &t.peak_pressure, "Pa"),
+            ("time_of_peak_pressure", &t.peak_pressure_time, "s"),
+            ("temperature", &t.peak_temperature, "K"),
+            ("time_of_peak_temperature", &t.peak_temperature_time, "s"),
+        ] {
+            f64_dataset(root, &format!("tracers/peak/{name}"), data, unit)?;
+        }
+        f64_dataset(root, "tracers/volume", &t.volume, "m^2 per m of depth")
+    })?;
+    if !complete {
+        return Ok(());
+    }
+    let n = t.len();
+    w.edit("writing the tracer times", |root| {
+        let time = root.dataset("tracers/stream/time")?.read_f64()?;
+        root.create_group("tracers/history")?;
+        f64_dataset(root, "tracers/history/time", &time, "s")
+    })?;
+    for (q, unit) in HISTORY {
+        w.edit(&format!("writing the tracer history of {q}"), |root| {
+            let flat = root.dataset(&format!("tracers/stream/{q}"))?.read_f64()?;
+            let nt = if n > 0 { flat.len() / n } else { 0 };
+            root.create_dataset(&format!("tracers/history/{q}"), |b| {
+                b.with_f64_data(&flat).with_shape(&[nt as u64, n as u64]);
+                if nt > 0 && n > 0 {
+                    let rows = (1 << 20) / n.max(1);
+                    b.with_chunks(&[rows.clamp(1, nt) as u64, n as u64]).with_shuffle().with_deflate(1);
+                }
+                b.set_attr("units", AttrValue::String(unit.into())).set_attr("dimensions", AttrValue::String("(time, tracer)".into()));
+            })?;
+            root.delete(&format!("tracers/stream/{q}"))
+        })?;
+    }
+    w.edit("closing the tracer streams", |root| root.delete("tracers/stream"))
+}
+
+fn f64_dataset(root: &Group, path: &str, data: &[f64], unit: &str) -> Result<(), hdf5_pure::Error> {
+    root.create_dataset(path, |b| {
+        b.with_f64_data(data).with_shape(&[data.len() as u64]).set_attr("units", AttrValue::String(unit.into()));
+    })
+    .map(|_| ())
+}
+
+fn int_dataset(root: &Group, path: &str, data: &[i64], unit: &str) -> Result<(), hdf5_pure::Error> {
+    root.create_dataset(path, |b| {
+        b.with_i64_data(data).with_shape(&[data.len() as u64]).set_attr("units", AttrValue::String(unit.into()));
+    })
+    .map(|_| ())
+}
