@@ -155,6 +155,23 @@ def check(path):
             if len(set(lengths.values())) > 1:
                 fail(f"/diagnostics series differ in length: {lengths}")
 
+        # Tracers, when present: a table of n, histories (nt, n) with nt sample
+        # times, peaks no lower than any sample.
+        if "tracers" in f:
+            tr = f["tracers"]
+            n = int(scalar(tr.attrs["count"]))
+            for name in ("id", "material", "plate", "x0", "y0", "volume0", "mass", "volume"):
+                if tr[name].shape != (n,):
+                    fail(f"/tracers/{name}: shape {tr[name].shape}, expected ({n},)")
+            nt = tr["history/time"].shape[0]
+            for q in ("x", "y", "pressure", "temperature", "porosity"):
+                if tr[f"history/{q}"].shape != (nt, n):
+                    fail(f"/tracers/history/{q}: shape {tr[f'history/{q}'].shape}, expected ({nt}, {n})")
+            p = tr["history/pressure"][()]
+            peak = tr["peak/pressure"][()]
+            if np.any(np.nanmax(np.where(np.isnan(p), -np.inf, p), axis=0) > peak):
+                fail("/tracers/peak/pressure is below a sampled pressure")
+
         # Every dataset carries units, except the dimensionless cycle count.
         def visit(name, obj):
             if isinstance(obj, h5py.Dataset) and name.split("/")[-1] != "cycle":
