@@ -162,3 +162,48 @@ fn run_file_holds_tracer_table_histories_and_peaks() {
     let mass = read("/tracers/mass");
     assert!(mass.iter().all(|&m| m > 0.0));
 }
+
+/// Tracer fidelity on the reference scene (`configs/reference.toml`, 10 cppr unless
+/// `CPPR` says otherwise) to its automatic end time: the share of tracers in a cell
+/// holding none of their material, for both methods moved through the same flow.
+/// A study, not in the default suite (≈ 25 min at 10 cppr on 2 cores):
+/// `cargo test --release --test tracers reference_scene -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn reference_scene_tracer_fidelity() {
+    let cppr: f64 = std::env::var("CPPR").ok().and_then(|s| s.parse().ok()).unwrap_or(10.0);
+    let (scene, _) = mesoshock::config::load_scene(std::path::Path::new("configs/reference.toml"), &[format!("resolution.cppr={cppr}")]).unwrap();
+    let mut s = setup::solver(&scene);
+    let g = s.state.grid.clone();
+    assert_eq!(s.tracers.as_ref().unwrap().motion, Motion::Material);
+    let mut by_velocity = Tracers::place(&g, s.materials.as_ref().unwrap(), None, Motion::Velocity, |_, _| 0);
+    let t_end = scene.time.end;
+    let wall = std::time::Instant::now();
+    while s.state.time < t_end {
+        s.cycle(t_end, false).unwrap();
+        let flow = s.tracer_flow(s.state.dt).unwrap();
+        by_velocity.advance(&g, &flow, s.materials.as_ref().unwrap(), s.state.time);
+    }
+    let m = s.materials.as_ref().unwrap();
+    let report = |t: &Tracers| {
+        let inside: Vec<usize> = (0..t.len()).filter(|&n| mesoshock::tracers::cell_of(&g, t.x[n], t.y[n]).is_some()).collect();
+        let out = inside.iter().filter(|&&n| m.vf0[t.material[n] as usize][mesoshock::tracers::cell_of(&g, t.x[n], t.y[n]).unwrap()] <= 1e-12).count();
+        let out_chondrule =
+            inside.iter().filter(|&&n| t.material[n] == 1 && m.vf0[1][mesoshock::tracers::cell_of(&g, t.x[n], t.y[n]).unwrap()] <= 1e-12).count();
+        eprintln!(
+            "{}: {} tracers, {} left the domain; {:.4} % of the rest outside their material ({} matrix, {} chondrule)",
+            t.motion.name(),
+            t.len(),
+            t.len() - inside.len(),
+            100.0 * out as f64 / inside.len() as f64,
+            out - out_chondrule,
+            out_chondrule
+        );
+        out as f64 / inside.len() as f64
+    };
+    eprintln!("{cppr} cppr, {} cells, {} cycles to {t_end:.3e} s in {:.0} s", g.cells(), s.state.cycle, wall.elapsed().as_secs_f64());
+    let material = report(s.tracers.as_ref().unwrap());
+    let velocity = report(&by_velocity);
+    assert!(material < 1e-3, "material method: {material}");
+    assert!(material < 0.2 * velocity, "material {material} vs velocity {velocity}");
+}

@@ -441,12 +441,23 @@ impl Solver {
         Ok(CycleInfo { dt, limiting_cell: cell, remap_ke_loss })
     }
 
-    /// Stage `tracers`: after the remap, with the step's node velocities (old ones in
-    /// level 1 after the swap) and face fluxes.
+    /// Stage `tracers`: after the remap, with the step's node velocities and fluxes.
     fn move_tracers(&mut self, dt: f64) {
-        let (Some(t), Some(m)) = (self.tracers.as_mut(), self.materials.as_ref()) else { return };
+        let Some(mut t) = self.tracers.take() else { return };
+        if let (Some(flow), Some(m)) = (self.tracer_flow(dt), self.materials.as_ref()) {
+            t.advance(&self.state.grid, &flow, m, self.state.time);
+        }
+        self.tracers = Some(t);
+    }
+
+    /// What the cycle just completed (of step `dt`) leaves for moving tracers: the
+    /// old node velocities (level 1 after the swap), the new ones, and the remap's
+    /// face fluxes in total and per material. None without per-material state.
+    /// Public so that a study can move further tracer sets through the same flow.
+    pub fn tracer_flow(&self, dt: f64) -> Option<crate::tracers::Flow<'_>> {
+        let m = self.materials.as_ref()?;
         let s = &self.state;
-        let flow = crate::tracers::Flow {
+        Some(crate::tracers::Flow {
             u_old: &s.xvel1,
             v_old: &s.yvel1,
             u_new: &s.xvel0,
@@ -456,8 +467,7 @@ impl Solver {
             material_flux: [&m.vflux[0], &m.vflux[1]],
             dt,
             periodic: [self.bc.x_low == crate::config::BoundaryKind::Periodic, self.bc.y_low == crate::config::BoundaryKind::Periodic],
-        };
-        t.advance(&s.grid, &flow, m, s.time);
+        })
     }
 
     fn lagrangian_step(&mut self, dt: f64) {

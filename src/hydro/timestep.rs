@@ -23,12 +23,40 @@ pub fn cfl_limit(g: &Grid, cfl: f64, c1: f64, c2: f64, c: &[f64], u: &[f64], v: 
                 let q = c1 * c[k] + c2 * l * (-divergence(g, k, u, v)).max(0.0);
                 let sig = q + (q * q + c[k] * c[k]).sqrt();
                 let dt = cfl * (g.dx / (umax + sig)).min(g.dy / (vmax + sig));
+                // A non-finite state gives a NaN limit: keep it (and its cell), so the
+                // cycle stops with an error instead of stepping over it.
+                if dt.is_nan() {
+                    return (f64::NAN, (i, j));
+                }
                 if dt < best.0 {
                     best = (dt, (i, j));
                 }
             }
             best
         })
-        .reduce(|| (f64::INFINITY, (0, 0)), |a, b| if b.0 < a.0 || (b.0 == a.0 && (b.1.1, b.1.0) < (a.1.1, a.1.0)) { b } else { a });
+        .reduce(
+            || (f64::INFINITY, (0, 0)),
+            |a, b| {
+                let first_nan = |x: &(f64, (isize, isize)), y: &(f64, (isize, isize))| (x.1.1, x.1.0) < (y.1.1, y.1.0);
+                match (a.0.is_nan(), b.0.is_nan()) {
+                    (true, true) => {
+                        if first_nan(&b, &a) {
+                            b
+                        } else {
+                            a
+                        }
+                    }
+                    (true, false) => a,
+                    (false, true) => b,
+                    _ => {
+                        if b.0 < a.0 || (b.0 == a.0 && (b.1.1, b.1.0) < (a.1.1, a.1.0)) {
+                            b
+                        } else {
+                            a
+                        }
+                    }
+                }
+            },
+        );
     best
 }
