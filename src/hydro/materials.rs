@@ -217,7 +217,7 @@ impl MaterialState {
         let vol = g.cell_volume();
         let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
         for m in 0..self.count() {
-            let (vf0, p) = (&self.vf0, &self.p);
+            let (vf0, p, c) = (&self.vf0, &self.p, &self.c[m]);
             let (rho, e) = (&self.rho0[m], &self.e0[m]);
             par_fill_n(g, [&mut self.rho1[m], &mut self.e1[m], &mut self.vf1[m]], all.0, all.1, |k, _, _| {
                 let vm = vf0[m][k] * vol;
@@ -225,7 +225,7 @@ impl MaterialState {
                 if vm <= F_EPS * vol {
                     return [rho[k], e[k], vm / (vol + dvk)];
                 }
-                let share = material_share(vf0, p, k, m, vol, dvk);
+                let share = material_share(vf0, p, k, m, vol, dvk, release_volume(vm, p[m][k], rho[k], c[k]));
                 let vnew = (vm + share).max(0.5 * vm);
                 let dvm = vnew - vm;
                 let heat = work.map_or(0.0, |w| if rho_cell[k] > 0.0 { w[k] / (rho_cell[k] * vol) } else { 0.0 });
@@ -381,9 +381,23 @@ fn partial_pressure(vf: &[Vec<f64>], p: &[Vec<f64>], c: &[Vec<f64>], k: usize) -
     (pc, cc)
 }
 
-/// Volume change of material `m` in cell `k` under the closure of the module docs.
+/// The growth in volume (m² per m) that brings a material of volume `vm`, pressure
+/// `p`, density `rho` and sound speed `c` to zero pressure, to first order
+/// (ΔV/V = P/(ρc²)); unbounded when there is no sound speed to go by. An expanding
+/// cell that holds void grows a material only by this much, the rest opens void: a
+/// material is not stretched to fill empty space (a chondrule sliver in a spalling
+/// cell otherwise took all of the cell's growth, 10⁵ times its volume, and came out
+/// with zero density and a large negative energy).
 #[inline]
-fn material_share(vf: &[Vec<f64>], p: &[Vec<f64>], k: usize, m: usize, vol: f64, dv: f64) -> f64 {
+fn release_volume(vm: f64, p: f64, rho: f64, c: f64) -> f64 {
+    let k = rho * c * c;
+    if k > 0.0 { vm * p.max(0.0) / k } else { f64::INFINITY }
+}
+
+/// Volume change of material `m` in cell `k` under the closure of the module docs;
+/// in an expanding cell with void, at most `release` (see [`release_volume`]).
+#[inline]
+fn material_share(vf: &[Vec<f64>], p: &[Vec<f64>], k: usize, m: usize, vol: f64, dv: f64, release: f64) -> f64 {
     let fsum: f64 = vf.iter().map(|v| v[k]).sum();
     let fvoid = 1.0 - fsum;
     if fvoid <= 1e-9 {
@@ -394,7 +408,7 @@ fn material_share(vf: &[Vec<f64>], p: &[Vec<f64>], k: usize, m: usize, vol: f64,
         vf[m][k] / fsum * rest
     } else {
         let pm: f64 = (0..vf.len()).map(|n| vf[n][k] * p[n][k]).sum();
-        if pm > 0.0 { vf[m][k] / fsum * dv } else { 0.0 }
+        if pm > 0.0 { (vf[m][k] / fsum * dv).min(release) } else { 0.0 }
     }
 }
 
