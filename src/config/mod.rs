@@ -76,7 +76,7 @@ fn default_tracer_method() -> String {
 }
 
 fn default_sample_every() -> u64 {
-    10
+    50
 }
 
 /// The fixed Eulerian grid.

@@ -12,8 +12,9 @@
 //! During the run each history quantity streams into a 1-D dataset
 //! `/tracers/stream/<q>` (time-major, n values per sample, appended at every sample,
 //! so memory does not grow with the run); when the run ends each stream becomes the
-//! 2-D `/tracers/history/<q>`, one quantity at a time. A run stopped part-way keeps
-//! the streams (reshape to (nt, n)) with the peaks so far.
+//! 2-D `/tracers/history/<q>`, one quantity at a time, up to 64 Mi values each
+//! (larger histories keep their 1-D streams). A run stopped part-way keeps the
+//! streams (reshape to (nt, n)) with the peaks so far.
 
 use super::hdf5::{OutputError, RunWriter};
 use crate::tracers::Tracers;
@@ -104,6 +105,11 @@ pub fn finish(w: &RunWriter, t: &Tracers, complete: bool) -> Result<(), OutputEr
         root.create_group("tracers/history")?;
         f64_dataset(root, "tracers/history/time", &time, "s")
     })?;
+    let samples = w_samples(w)?;
+    if samples.saturating_mul(n) > MAX_2D_ELEMENTS {
+        // Too large to rebuild in memory: the 1-D streams stay, with their layout.
+        return Ok(());
+    }
     for (q, unit) in HISTORY {
         w.edit(&format!("writing the tracer history of {q}"), |root| {
             let flat = root.dataset(&format!("tracers/stream/{q}"))?.read_f64()?;
@@ -120,6 +126,21 @@ pub fn finish(w: &RunWriter, t: &Tracers, complete: bool) -> Result<(), OutputEr
         })?;
     }
     w.edit("closing the tracer streams", |root| root.delete("tracers/stream"))
+}
+
+/// Largest history (samples × tracers, per quantity) turned into a 2-D dataset at the
+/// end of a run: 64 Mi values, 512 MiB, read back one quantity at a time. A longer
+/// history stays as its 1-D stream (`/tracers/stream/<q>`, reshape to (-1, n)).
+const MAX_2D_ELEMENTS: usize = 1 << 26;
+
+/// Number of history samples written so far.
+fn w_samples(w: &RunWriter) -> Result<usize, OutputError> {
+    let mut nt = 0;
+    w.edit("counting the tracer samples", |root| {
+        nt = root.dataset("tracers/stream/time")?.shape()?[0] as usize;
+        Ok(())
+    })?;
+    Ok(nt)
 }
 
 fn f64_dataset(root: &Group, path: &str, data: &[f64], unit: &str) -> Result<(), hdf5_pure::Error> {
