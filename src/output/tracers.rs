@@ -37,8 +37,7 @@ pub fn write_table(w: &RunWriter, t: &Tracers, material_names: &[String], plate_
             g.set_attr("material_names", AttrValue::String(material_names.join(",")));
             g.set_attr("plate_names", AttrValue::String(plate_names.join(",")));
         })?;
-        let ints = |v: Vec<i64>| v;
-        int_dataset(root, "tracers/id", &ints((0..n as i64).collect()), "1")?;
+        int_dataset(root, "tracers/id", &(0..n as i64).collect::<Vec<_>>(), "1")?;
         int_dataset(root, "tracers/material", &t.material.iter().map(|&m| m as i64).collect::<Vec<_>>(), "index into material_names")?;
         int_dataset(root, "tracers/plate", &t.plate.iter().map(|&p| p as i64).collect::<Vec<_>>(), "index into plate_names")?;
         for (name, data, unit) in

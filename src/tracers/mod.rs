@@ -178,19 +178,11 @@ impl Tracers {
         let out = (0..self.len()).filter(|&n| cell_of(g, self.x[n], self.y[n]).is_none_or(|k| mats.vf0[self.material[n] as usize][k] <= F_EPS)).count();
         out as f64 / self.len() as f64
     }
-
-    /// Bytes of tracer state per tracer (for the memory report).
-    pub const BYTES_PER_TRACER: usize = 15 * 8 + 2 + 1;
 }
 
 /// Index of the interior cell holding (x, y), None outside the domain.
 pub fn cell_of(g: &Grid, x: f64, y: f64) -> Option<usize> {
-    let (fi, fj) = ((x - g.x0) / g.dx, (y - g.y0) / g.dy);
-    if !(fi >= 0.0 && fj >= 0.0) {
-        return None;
-    }
-    let (i, j) = (fi.floor() as usize, fj.floor() as usize);
-    (i < g.nx && j < g.ny).then(|| g.c(i as isize, j as isize))
+    motion::cell_ij(g, x, y).map(|(i, j)| g.c(i, j))
 }
 
 fn dominant_material(mats: &MaterialState, k: usize) -> Option<usize> {

@@ -63,6 +63,11 @@ impl Flow<'_> {
         (w(x, g.x0, g.nx as f64 * g.dx, self.periodic[0]), w(y, g.y0, g.ny as f64 * g.dy, self.periodic[1]))
     }
 
+    /// Face fluxes of material `m` along x and y.
+    fn own_flux(&self, m: usize) -> (&[f64], &[f64]) {
+        (&self.material_flux[0][m], &self.material_flux[1][m])
+    }
+
     /// New position by the material-flux method: along each axis the velocity is
     /// v = [(1 − ξ) F_L/α_L − ξ F_R/α_R] Δx/(V Δt) (METHOD.md §4), with F the volume of
     /// the tracer's material entering through the low/high face, α = F_m/F_tot its
@@ -88,9 +93,9 @@ impl Flow<'_> {
             };
             flux / (width * self.dt)
         };
-        let [own_x, own_y] = self.material_flux;
-        let vx = face_velocity(self.flux_x, own_x.get(m).map_or(self.flux_x, Vec::as_slice), k, k + 1, xi, g.dy);
-        let vy = face_velocity(self.flux_y, own_y.get(m).map_or(self.flux_y, Vec::as_slice), k, k + s, eta, g.dx);
+        let (own_x, own_y) = self.own_flux(m);
+        let vx = face_velocity(self.flux_x, own_x, k, k + 1, xi, g.dy);
+        let vy = face_velocity(self.flux_y, own_y, k, k + s, eta, g.dx);
         let (mut nx, mut ny) = self.wrap(g, x + vx * self.dt, y + vy * self.dt);
         let has = |k: usize| mats.vf0[m][k] > F_EPS;
         // Guard 1: no entering a cell without the material.
@@ -119,9 +124,7 @@ impl Flow<'_> {
     fn across_outflow_face(&self, g: &Grid, mats: &MaterialState, m: usize, i: isize, j: isize, (x, y): (f64, f64)) -> Option<(f64, f64)> {
         let k = g.c(i, j);
         let s = g.stride();
-        let [own_x, own_y] = self.material_flux;
-        let fx = own_x.get(m).map_or(self.flux_x, Vec::as_slice);
-        let fy = own_y.get(m).map_or(self.flux_y, Vec::as_slice);
+        let (fx, fy) = self.own_flux(m);
         // (outflow volume, neighbour offset)
         let faces = [(-fx[k], (-1, 0)), (fx[k + 1], (1, 0)), (-fy[k], (0, -1)), (fy[k + s], (0, 1))];
         let (xl, yl) = (g.x0 + i as f64 * g.dx, g.y0 + j as f64 * g.dy);
@@ -142,7 +145,7 @@ impl Flow<'_> {
 }
 
 /// Interior cell (i, j) holding (x, y), None outside the domain.
-fn cell_ij(g: &Grid, x: f64, y: f64) -> Option<(isize, isize)> {
+pub(crate) fn cell_ij(g: &Grid, x: f64, y: f64) -> Option<(isize, isize)> {
     let (fi, fj) = ((x - g.x0) / g.dx, (y - g.y0) / g.dy);
     if !(fi >= 0.0 && fj >= 0.0 && fi < g.nx as f64 && fj < g.ny as f64) {
         return None;
