@@ -1,4 +1,4 @@
-//! The command line: `mesoshock run | check | setup | eos | hugoniot`. Errors go to stderr with context;
+//! The command line: `mesoshock run | check | setup | eos | hugoniot | analyze | sweep | study | fit | equilibrate | plot`. Errors go to stderr with context;
 //! exit codes are in [`crate::error`].
 
 use crate::config::{Scene, load_scene};
@@ -48,6 +48,37 @@ pub enum Command {
     /// Principal Hugoniot of a material from its EOS, optionally porous (ε–α), for
     /// given particle velocities or impacts (strength neglected).
     Hugoniot(crate::analysis::hugoniot::HugoniotArgs),
+    /// Reduce a run file to the paper's numbers: bulk and component means of the
+    /// shocked sample tracers, with tables, JSON/CSV and plots.
+    Analyze(crate::analysis::analyze::AnalyzeArgs),
+    /// Expand a base scene and lists of overrides into runs, run them (or print the
+    /// commands), and collect their `analyze` results into one CSV.
+    Sweep(crate::sweep::SweepArgs),
+    /// Studies made of many runs: resolution, stability, shock duration.
+    #[command(subcommand)]
+    Study(crate::study::StudyCommand),
+    /// Fit model parameters to run results.
+    #[command(subcommand)]
+    Fit(FitCommand),
+    /// Chondrule–matrix heat conduction after the shock (1D): the equilibration time.
+    Equilibrate(crate::analysis::equilibrate::EquilibrateArgs),
+    /// Plots of collected results.
+    #[command(subcommand)]
+    Plot(PlotCommand),
+}
+
+/// `mesoshock fit …`
+#[derive(Subcommand, Debug)]
+pub enum FitCommand {
+    /// Fit κ and α_x of the homogenised mixture's ε–α model to bulk results of a velocity sweep.
+    Compaction(crate::analysis::fit_compaction::FitCompactionArgs),
+}
+
+/// `mesoshock plot …`
+#[derive(Subcommand, Debug)]
+pub enum PlotCommand {
+    /// Final bulk porosity against final matrix fraction, with the chondrite groups shaded.
+    Meteorites(crate::plot::meteorites::MeteoritesArgs),
 }
 
 /// `mesoshock eos …`
@@ -148,6 +179,12 @@ pub fn main() -> i32 {
         Command::Check(a) => cmd_check(a),
         Command::Setup(a) => cmd_setup(a),
         Command::Eos(c) => cmd_eos(c),
+        Command::Analyze(a) => crate::analysis::analyze::main(a),
+        Command::Sweep(a) => crate::sweep::main(a),
+        Command::Study(c) => crate::study::main(c),
+        Command::Fit(FitCommand::Compaction(a)) => crate::analysis::fit_compaction::main(a),
+        Command::Equilibrate(a) => crate::analysis::equilibrate::main(a),
+        Command::Plot(PlotCommand::Meteorites(a)) => crate::plot::meteorites::main(a),
         Command::Hugoniot(a) => match crate::analysis::hugoniot::run(&a) {
             Ok(text) => {
                 print!("{text}");

@@ -4,6 +4,9 @@
 //!   with the ε–α model (PHYSICS.md §3.8), and planar-impact states from them
 //!   (`mesoshock hugoniot`).
 
+pub mod analyze;
+pub mod equilibrate;
+pub mod fit_compaction;
 pub mod hugoniot;
 
 pub use hugoniot::{Hugoniot, HugoniotArgs, HugoniotPoint, Impact};

@@ -1,0 +1,3 @@
+//! Charts as PNG files.
+
+pub mod meteorites;
