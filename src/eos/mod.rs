@@ -29,6 +29,13 @@ pub trait EquationOfState {
     fn pressure_sound(&self, rho: f64, e: f64) -> (f64, f64);
     /// Temperature (K) at `rho`, `e`.
     fn temperature(&self, rho: f64, e: f64) -> f64;
+    /// Pressure (Pa), sound speed (m/s) and temperature (K) at once: the same values
+    /// as [`Self::pressure_sound`] and [`Self::temperature`], from one table inversion
+    /// for tabular models.
+    fn pressure_sound_temperature(&self, rho: f64, e: f64) -> (f64, f64, f64) {
+        let (p, c) = self.pressure_sound(rho, e);
+        (p, c, self.temperature(rho, e))
+    }
     /// Specific internal energy (J/kg) that gives pressure `p` at density `rho`.
     fn energy_from_pressure(&self, rho: f64, p: f64) -> f64;
     /// Reference (zero-pressure, or user-stated) density (kg/m³).
@@ -88,6 +95,9 @@ impl EquationOfState for Eos {
     }
     fn temperature(&self, rho: f64, e: f64) -> f64 {
         with_eos!(self, m => m.temperature(rho, e))
+    }
+    fn pressure_sound_temperature(&self, rho: f64, e: f64) -> (f64, f64, f64) {
+        with_eos!(self, m => m.pressure_sound_temperature(rho, e))
     }
     fn energy_from_pressure(&self, rho: f64, p: f64) -> f64 {
         with_eos!(self, m => m.energy_from_pressure(rho, p))

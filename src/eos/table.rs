@@ -1034,6 +1034,10 @@ impl EquationOfState for TableEos {
     fn temperature(&self, rho: f64, e: f64) -> f64 {
         TableEos::temperature(self, rho, e)
     }
+    fn pressure_sound_temperature(&self, rho: f64, e: f64) -> (f64, f64, f64) {
+        let s = TableEos::state(self, rho, e);
+        (s.p, s.c, s.t)
+    }
     /// Inverts P along the isochore (bracketing over T, highest-T crossing), then
     /// returns the bilinear E there. Clamps counted (see the module documentation).
     fn energy_from_pressure(&self, rho: f64, p: f64) -> f64 {

@@ -44,6 +44,25 @@ pub fn par_fill2(g: &Grid, a: &mut [f64], b: &mut [f64], ir: Span, jr: Span, f: 
     });
 }
 
+/// `(a[idx], b[idx], c[idx]) = f(idx, i, j)` over `ir × jr`.
+pub fn par_fill3(g: &Grid, a: &mut [f64], b: &mut [f64], c: &mut [f64], ir: Span, jr: Span, f: impl Fn(usize, isize, isize) -> (f64, f64, f64) + Sync) {
+    let s = g.stride();
+    a.par_chunks_mut(s).zip(b.par_chunks_mut(s)).zip(c.par_chunks_mut(s)).enumerate().for_each(|(r, ((ra, rb), rc))| {
+        let j = Grid::row_of(r);
+        if j < jr.0 || j > jr.1 {
+            return;
+        }
+        let base = r * s;
+        for i in ir.0..=ir.1 {
+            let k = (i + G) as usize;
+            let (x, y, z) = f(base + k, i, j);
+            ra[k] = x;
+            rb[k] = y;
+            rc[k] = z;
+        }
+    });
+}
+
 /// `out[idx] = f(idx, out[idx])` over `ir × jr` (in-place update).
 pub fn par_update(g: &Grid, out: &mut [f64], ir: Span, jr: Span, f: impl Fn(usize, f64) -> f64 + Sync) {
     let s = g.stride();

@@ -18,7 +18,7 @@
 //! volume it gives up becomes void (SALEc `calculate_state_correct`). This is how
 //! spall and free surfaces open space in the grid.
 
-use super::kernel::{par_fill_n, par_fill2};
+use super::kernel::{par_fill_n, par_fill2, par_fill3};
 use crate::eos::{Eos, EquationOfState};
 use crate::grid::Grid;
 use crate::porosity::EpsAlpha;
@@ -41,6 +41,11 @@ pub struct MaterialState {
     /// Per-material pressure (Pa) and sound speed (m/s).
     pub p: Vec<Vec<f64>>,
     pub c: Vec<Vec<f64>>,
+    /// Per-material temperature (K) of level `0`, from the same EOS lookup as `p` and
+    /// `c`; kept only when something reads it (strength, tracers), else left at zero.
+    pub t: Vec<Vec<f64>>,
+    /// Tracers read `t` (set by the solver when tracers are attached).
+    pub temperature_for_tracers: bool,
     /// Scratch of cell shape (per call).
     pub tmp: [Vec<f64>; 5],
     /// Tension events (void insertions) so far.
@@ -91,6 +96,8 @@ impl MaterialState {
             e1: z(),
             p: z(),
             c: z(),
+            t: z(),
+            temperature_for_tracers: false,
             tmp: [vec![0.0; g.len()], vec![0.0; g.len()], vec![0.0; g.len()], vec![0.0; g.len()], vec![0.0; g.len()]],
             void_insertions: 0,
             planes: (0..=m).map(|_| vec![super::interface::HalfPlane { nx: 0.0, ny: 0.0, d: 0.0 }; g.len()]).collect(),
@@ -148,15 +155,27 @@ impl MaterialState {
     /// Σ f_m P_m and sound speed max_m c_m (over present materials).
     pub fn eos(&mut self, g: &Grid, p_cell: &mut [f64], c_cell: &mut [f64]) {
         let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
+        let with_t = self.needs_temperature();
         for m in 0..self.count() {
             let (vf, rho, e, eos, alpha) = (&self.vf0[m], &self.rho0[m], &self.e0[m], &self.eos[m], &self.alpha0[m]);
             let ea = self.porosity[m].as_ref();
-            crate::with_eos!(eos, model => par_fill2(g, &mut self.p[m], &mut self.c[m], all.0, all.1, |k, _, _| {
-                if vf[k] > F_EPS { porous_state(model, ea, rho[k], e[k], alpha.get(k).copied().unwrap_or(1.0)) } else { (0.0, 0.0) }
-            }));
+            if with_t {
+                crate::with_eos!(eos, model => par_fill3(g, &mut self.p[m], &mut self.c[m], &mut self.t[m], all.0, all.1, |k, _, _| {
+                    if vf[k] > F_EPS { porous_state_t(model, ea, rho[k], e[k], alpha.get(k).copied().unwrap_or(1.0)) } else { (0.0, 0.0, 0.0) }
+                }));
+            } else {
+                crate::with_eos!(eos, model => par_fill2(g, &mut self.p[m], &mut self.c[m], all.0, all.1, |k, _, _| {
+                    if vf[k] > F_EPS { porous_state(model, ea, rho[k], e[k], alpha.get(k).copied().unwrap_or(1.0)) } else { (0.0, 0.0) }
+                }));
+            }
         }
         let (vf, p, c) = (&self.vf0, &self.p, &self.c);
         par_fill2(g, p_cell, c_cell, all.0, all.1, |k, _, _| partial_pressure(vf, p, c, k));
+    }
+
+    /// Whether level-0 temperatures are kept (strength softening or tracers read them).
+    pub fn needs_temperature(&self) -> bool {
+        self.stress.is_some() || self.temperature_for_tracers
     }
 
     /// Tension cut-off by void insertion; returns how many cells failed.
@@ -193,6 +212,12 @@ impl MaterialState {
                 t0[k] = vf[k] * rho[k] / rho_new;
                 t1[k] = rho_new;
                 t2[k] = pmin;
+            }
+            if self.stress.is_some() || self.temperature_for_tracers {
+                let alpha_of = |k: usize| alpha.get(k).copied().unwrap_or(1.0);
+                for &k in &cells {
+                    self.t[m][k] = eos.temperature(alpha_of(k) * t1[k], e[k]);
+                }
             }
             std::mem::swap(&mut self.vf0[m], t0);
             std::mem::swap(&mut self.rho0[m], t1);
@@ -364,6 +389,19 @@ pub fn porous_state<E: EquationOfState>(eos: &E, ea: Option<&EpsAlpha>, rho: f64
         Some(model) => {
             let (ps, cs) = eos.pressure_sound(alpha * rho, e);
             (ps / alpha, cs * model.sound_factor(alpha))
+        }
+    }
+}
+
+/// As [`porous_state`], with the temperature (K) of the solid at ρ_s = αρ from the
+/// same lookup (PHYSICS.md §3.5).
+#[inline(always)]
+pub fn porous_state_t<E: EquationOfState>(eos: &E, ea: Option<&EpsAlpha>, rho: f64, e: f64, alpha: f64) -> (f64, f64, f64) {
+    match ea {
+        None => eos.pressure_sound_temperature(rho, e),
+        Some(model) => {
+            let (ps, cs, t) = eos.pressure_sound_temperature(alpha * rho, e);
+            (ps / alpha, cs * model.sound_factor(alpha), t)
         }
     }
 }

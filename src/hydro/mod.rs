@@ -268,6 +268,10 @@ pub struct Solver {
     /// Wall time spent in equation-of-state evaluations and in whole cycles (s),
     /// for the profile of where a cycle's time goes.
     pub eos_seconds: f64,
+    /// The per-material level-0 EOS fields are those of the current state (computed
+    /// at the end of the last cycle for the tracers); the next `stage_eos` uses them.
+    /// Anything that changes the level-0 state from outside must leave it false.
+    pub eos_fresh: bool,
     pub cycle_seconds: f64,
 }
 
@@ -290,7 +294,7 @@ impl Solver {
         bc.enforce_walls(&g, &mut state.xvel0, &mut state.yvel0);
         bc.fill_nodes(&g, &mut state.xvel0, Component::X);
         bc.fill_nodes(&g, &mut state.yvel0, Component::Y);
-        Self { state, ws, eos, materials, bc, params, tracers: None, stages, eos_seconds: 0.0, cycle_seconds: 0.0 }
+        Self { state, ws, eos, materials, bc, params, tracers: None, stages, eos_seconds: 0.0, eos_fresh: false, cycle_seconds: 0.0 }
     }
 
     /// Adds tracers (they need the per-material state); the `tracers` stage joins
@@ -298,6 +302,9 @@ impl Solver {
     pub fn set_tracers(&mut self, tracers: crate::tracers::Tracers) {
         assert!(self.materials.is_some(), "tracers follow materials: the scene runs the per-material path");
         self.tracers = Some(tracers);
+        if let Some(m) = self.materials.as_mut() {
+            m.temperature_for_tracers = true;
+        }
         if !self.stages.contains(&Stage::Tracers) {
             self.stages.push(Stage::Tracers);
         }
@@ -357,13 +364,26 @@ impl Solver {
         timestep::cfl_limit(g, p.cfl, p.viscosity_linear, p.viscosity_quadratic, &s.soundspeed, &s.xvel0, &s.yvel0)
     }
 
+    /// Per-material level-0 EOS (P, c and, when read, T) and the cell's partial
+    /// pressure and sound speed.
+    fn material_eos(&mut self) {
+        let t0 = std::time::Instant::now();
+        let s = &mut self.state;
+        if let Some(m) = self.materials.as_mut() {
+            m.eos(&s.grid, &mut s.pressure, &mut s.soundspeed);
+        }
+        self.eos_seconds += t0.elapsed().as_secs_f64();
+    }
+
     fn stage_eos(&mut self) {
+        if self.materials.is_some() && !std::mem::take(&mut self.eos_fresh) {
+            self.material_eos();
+        }
         let t0 = std::time::Instant::now();
         let s = &mut self.state;
         match self.materials.as_mut() {
             None => eos_update::eos_update(&s.grid, &self.eos, &s.density0, &s.energy0, &mut s.pressure, &mut s.soundspeed),
             Some(m) => {
-                m.eos(&s.grid, &mut s.pressure, &mut s.soundspeed);
                 if self.stages.contains(&Stage::VoidInsertion) && m.insert_void(&s.grid) > 0 {
                     m.cell_pressure(&s.grid, false, &mut s.pressure, &mut s.soundspeed);
                     for a in m.vf0.iter_mut().chain(m.rho0.iter_mut()) {
@@ -442,10 +462,18 @@ impl Solver {
     }
 
     /// Stage `tracers`: after the remap, with the step's node velocities and fluxes.
+    /// The tracers observe the state the next cycle starts from, so the level-0
+    /// EOS that cycle would begin with is computed here instead (`eos_fresh`), once.
     fn move_tracers(&mut self, dt: f64) {
         let Some(mut t) = self.tracers.take() else { return };
         if let (Some(flow), Some(m)) = (self.tracer_flow(dt), self.materials.as_ref()) {
-            t.advance(&self.state.grid, &flow, m, self.state.time);
+            t.advance_cached(&self.state.grid, &flow, m);
+        }
+        if self.materials.is_some() {
+            self.material_eos();
+            self.eos_fresh = true;
+            let m = self.materials.as_ref().expect("materials");
+            t.observe_cached(&self.state.grid, m, self.state.time);
         }
         self.tracers = Some(t);
     }

@@ -10,7 +10,6 @@
 
 use super::kernel::par_fill_n;
 use super::materials::{F_EPS, MaterialState};
-use crate::eos::EquationOfState;
 use crate::grid::Grid;
 use crate::strength::{self, Deviator, StrengthParams};
 
@@ -58,9 +57,9 @@ impl StressState {
                     continue;
                 }
                 let rho = mats.rho0[m][k];
-                let alpha = mats.alpha0[m].get(k).copied().unwrap_or(1.0);
                 let bulk = rho * mats.c[m][k] * mats.c[m][k];
-                let t = mats.eos[m].temperature(alpha * rho, mats.e0[m][k]);
+                // From the level-0 EOS of this cycle (`MaterialState::eos`), at ρ_s = αρ.
+                let t = mats.t[m][k];
                 g_cell += f * strength::shear_modulus(bulk, p.poisson);
                 y_cell += f * strength::yield_strength(mats.p[m][k], dmg[k], t, p);
                 if f > best.0 {

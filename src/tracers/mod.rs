@@ -133,6 +133,23 @@ impl Tracers {
     /// reads its material's state at the new position and updates the peaks at
     /// model time `time`.
     pub fn advance(&mut self, g: &Grid, flow: &Flow, mats: &MaterialState, time: f64) {
+        self.move_with(g, flow, mats);
+        self.observe(g, mats, time, own_state);
+    }
+
+    /// As [`Tracers::advance`], for the solver's own tracers: moves them, and observes
+    /// the level-0 pressure and temperature the solver has just computed for the next
+    /// cycle (`MaterialState::p`, `t`), instead of looking the EOS up again.
+    pub(crate) fn advance_cached(&mut self, g: &Grid, flow: &Flow, mats: &MaterialState) {
+        self.move_with(g, flow, mats);
+    }
+
+    /// Observes the solver's current level-0 state from its cached EOS results.
+    pub(crate) fn observe_cached(&mut self, g: &Grid, mats: &MaterialState, time: f64) {
+        self.observe(g, mats, time, cached_state);
+    }
+
+    fn move_with(&mut self, g: &Grid, flow: &Flow, mats: &MaterialState) {
         let motion = self.motion;
         self.x.par_iter_mut().zip(self.y.par_iter_mut()).zip(self.material.par_iter()).for_each(|((x, y), &m)| {
             let (nx, ny) = match motion {
@@ -142,11 +159,10 @@ impl Tracers {
             *x = nx;
             *y = ny;
         });
-        self.observe(g, mats, time);
     }
 
     /// Own-material state at each tracer's cell, current volume, and peaks.
-    fn observe(&mut self, g: &Grid, mats: &MaterialState, time: f64) {
+    fn observe(&mut self, g: &Grid, mats: &MaterialState, time: f64, state: fn(&MaterialState, usize, usize) -> (f64, f64, f64)) {
         let (x, y, material, mass) = (&self.x, &self.y, &self.material, &self.mass);
         (&mut self.pressure, &mut self.temperature, &mut self.porosity, &mut self.volume)
             .into_par_iter()
@@ -159,7 +175,7 @@ impl Tracers {
                     (*p, *t, *phi) = (f64::NAN, f64::NAN, f64::NAN);
                     return;
                 };
-                (*p, *t, *phi) = own_state(mats, m, k);
+                (*p, *t, *phi) = state(mats, m, k);
                 *vol = mass[n] / mats.rho0[m][k];
                 if *p > *pp {
                     (*pp, *ppt) = (*p, time);
@@ -190,6 +206,12 @@ fn dominant_material(mats: &MaterialState, k: usize) -> Option<usize> {
 }
 
 /// (P, T, porosity) of material `m` in cell `k` (porosity 0 if non-porous).
+/// The pressure and temperature cached by the level-0 EOS (`MaterialState::eos`):
+/// the same values as [`own_state`].
+fn cached_state(mats: &MaterialState, m: usize, k: usize) -> (f64, f64, f64) {
+    (mats.p[m][k], mats.t[m][k], 1.0 - 1.0 / mats.distension(m, k))
+}
+
 fn own_state(mats: &MaterialState, m: usize, k: usize) -> (f64, f64, f64) {
     (mats.material_pressure(m, k), mats.material_temperature(m, k), 1.0 - 1.0 / mats.distension(m, k))
 }
