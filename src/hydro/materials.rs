@@ -169,8 +169,8 @@ impl MaterialState {
                 }));
             }
         }
-        let (vf, p, c) = (&self.vf0, &self.p, &self.c);
-        par_fill2(g, p_cell, c_cell, all.0, all.1, |k, _, _| partial_pressure(vf, p, c, k));
+        let (vf, rho, p, c) = (&self.vf0, &self.rho0, &self.p, &self.c);
+        par_fill2(g, p_cell, c_cell, all.0, all.1, |k, _, _| partial_pressure(vf, rho, p, c, k));
     }
 
     /// Whether level-0 temperatures are kept (strength softening or tracers read them).
@@ -229,8 +229,8 @@ impl MaterialState {
 
     /// Recomputes the cell's partial pressure and sound speed from per-material values.
     pub fn cell_pressure(&self, g: &Grid, level1: bool, p_cell: &mut [f64], c_cell: &mut [f64]) {
-        let vf = if level1 { &self.vf1 } else { &self.vf0 };
-        par_fill2(g, p_cell, c_cell, (0, g.nx as isize - 1), (0, g.ny as isize - 1), |k, _, _| partial_pressure(vf, &self.p, &self.c, k));
+        let (vf, rho) = if level1 { (&self.vf1, &self.rho1) } else { (&self.vf0, &self.rho0) };
+        par_fill2(g, p_cell, c_cell, (0, g.nx as isize - 1), (0, g.ny as isize - 1), |k, _, _| partial_pressure(vf, rho, &self.p, &self.c, k));
     }
 
     /// Mixed-cell Lagrangian update (module docs): from level `0` and the cell volume
@@ -406,16 +406,32 @@ pub fn porous_state_t<E: EquationOfState>(eos: &E, ea: Option<&EpsAlpha>, rho: f
     }
 }
 
-/// Σ f_m P_m and max c_m over the materials present in cell `k`.
+/// The cell's partial pressure Σ f_m P_m and its sound speed. With one material
+/// present that material's c; in a mixed cell the sound speed of the equal-strain
+/// closure (`mixed_pdv`), whose stiffness is the Voigt mean: c² = Σ f_m ρ_m c_m² /
+/// Σ f_m ρ_m. Not max_m c_m: a sliver of 1e-11 of a chondrule squeezed with the
+/// porous matrix it sits in reaches TPa and c ≈ 20 km/s, and the maximum let it set
+/// the time step of the whole grid (a third of the matrix's) although it carries no
+/// signal across the cell.
 #[inline]
-fn partial_pressure(vf: &[Vec<f64>], p: &[Vec<f64>], c: &[Vec<f64>], k: usize) -> (f64, f64) {
-    let (mut pc, mut cc) = (0.0, 0.0f64);
+fn partial_pressure(vf: &[Vec<f64>], rho: &[Vec<f64>], p: &[Vec<f64>], c: &[Vec<f64>], k: usize) -> (f64, f64) {
+    let (mut pc, mut stiffness, mut mass, mut present, mut only) = (0.0, 0.0, 0.0, 0, 0);
     for m in 0..vf.len() {
-        if vf[m][k] > F_EPS {
-            pc += vf[m][k] * p[m][k];
-            cc = cc.max(c[m][k]);
+        let f = vf[m][k];
+        if f > F_EPS {
+            pc += f * p[m][k];
+            stiffness += f * rho[m][k] * c[m][k] * c[m][k];
+            mass += f * rho[m][k];
+            present += 1;
+            only = m;
         }
     }
+    let cc = match present {
+        0 => 0.0,
+        1 => c[only][k],
+        _ if mass > 0.0 => (stiffness / mass).sqrt(),
+        _ => c.iter().map(|cm| cm[k]).fold(0.0, f64::max),
+    };
     (pc, cc)
 }
 

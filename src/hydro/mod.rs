@@ -325,23 +325,33 @@ impl Solver {
     pub fn stable_dt(&mut self) -> (f64, (isize, isize)) {
         self.stage_eos();
         if let Some(m) = self.materials.as_ref().filter(|m| m.stress.is_some()) {
-            // With strength the time step takes the longitudinal speed of the strong
-            // materials present, c_L² = c² + 4G/(3ρ) with each material's own G and ρ
-            // from the current state (a modulus kept from the last stress update could
-            // meet the density of a cell the material has just left).
+            // With strength the time step takes the longitudinal speed c_L² = c² +
+            // 4G/(3ρ) with each material's own G and ρ from the current state (a
+            // modulus kept from the last stress update could meet the density of a
+            // cell the material has just left); in a mixed cell the Voigt mean of the
+            // longitudinal moduli over the cell's mass, as for c (`partial_pressure`).
             let g = &self.state.grid;
             let params = &m.stress.as_ref().expect("strength").params;
             kernel::par_update(g, &mut self.state.soundspeed, (0, g.nx as isize - 1), (0, g.ny as isize - 1), |k, c| {
-                let mut fastest = c;
+                let (mut modulus, mut mass, mut present, mut single) = (0.0, 0.0, 0, 0.0);
                 for (n, p) in params.iter().enumerate() {
-                    let Some(p) = p else { continue };
-                    if m.vf0[n][k] > materials::F_EPS && m.rho0[n][k] > 0.0 {
-                        let cm = m.c[n][k];
-                        let shear = crate::strength::shear_modulus(m.rho0[n][k] * cm * cm, p.poisson);
-                        fastest = fastest.max((cm * cm + 4.0 * shear / (3.0 * m.rho0[n][k])).sqrt());
+                    let (f, rho) = (m.vf0[n][k], m.rho0[n][k]);
+                    if f <= materials::F_EPS || rho <= 0.0 {
+                        continue;
                     }
+                    let cm = m.c[n][k];
+                    let shear = p.as_ref().map_or(0.0, |p| crate::strength::shear_modulus(rho * cm * cm, p.poisson));
+                    modulus += f * (rho * cm * cm + 4.0 * shear / 3.0);
+                    mass += f * rho;
+                    present += 1;
+                    single = (cm * cm + 4.0 * shear / (3.0 * rho)).sqrt();
                 }
-                fastest
+                let longitudinal = match present {
+                    0 => 0.0,
+                    1 => single,
+                    _ => (modulus / mass).sqrt(),
+                };
+                c.max(longitudinal)
             });
         }
         let s = &mut self.state;
