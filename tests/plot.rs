@@ -1,0 +1,168 @@
+//! The chart library: PNG files of the requested size whose marks land at the
+//! pixels the axis mapping predicts, on linear and logarithmic axes.
+
+use mesoshock::plot::{Chart, Image, Series, save_tiled_png, tile};
+use std::path::Path;
+
+const RED: [u8; 3] = [200, 0, 0];
+const BLUE: [u8; 3] = [0, 0, 200];
+const GREEN: [u8; 3] = [0, 160, 0];
+
+/// Width, height and RGB bytes of a PNG file.
+fn decode(path: &Path) -> (u32, u32, Vec<u8>) {
+    let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = dec.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    assert_eq!(info.color_type, png::ColorType::Rgb);
+    buf.truncate(info.buffer_size());
+    (info.width, info.height, buf)
+}
+
+fn pixel(rgb: &[u8], width: u32, x: f64, y: f64) -> [u8; 3] {
+    let k = 3 * (y.floor() as usize * width as usize + x.floor() as usize);
+    [rgb[k], rgb[k + 1], rgb[k + 2]]
+}
+
+/// Whether `c` appears within `r` pixels of (x, y).
+fn near(img: &Image, x: f64, y: f64, r: i64, c: [u8; 3]) -> bool {
+    let (x, y) = (x.floor() as i64, y.floor() as i64);
+    (-r..=r).any(|dy| (-r..=r).any(|dx| img.get((x + dx) as usize, (y + dy) as usize) == c))
+}
+
+fn linear_chart() -> Chart {
+    Chart::new(500, 400)
+        .title("Test chart")
+        .x_label("x (m)")
+        .y_label("y (Pa)")
+        .x_range(0.0, 10.0)
+        .y_range(0.0, 100.0)
+        .add(Series::rect(2.0, 4.0, 20.0, 60.0).colour(RED).alpha(1.0).label("region"))
+        .add(Series::line(&[1.0, 9.0], &[80.0, 80.0]).colour(BLUE).width(1).label("line"))
+}
+
+#[test]
+fn png_has_the_requested_size_and_the_rectangle_where_the_axes_put_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("c.png");
+    let chart = linear_chart();
+    chart.save_png(&path).unwrap();
+    let (w, h, rgb) = decode(&path);
+    assert_eq!((w, h), (500, 400));
+    let f = chart.frame().unwrap();
+    // Inside the rectangle, well away from its edges.
+    for (x, y) in [(2.2, 22.0), (3.0, 40.0), (3.8, 58.0)] {
+        let (px, py) = f.to_pixel(x, y);
+        assert_eq!(pixel(&rgb, w, px, py), RED, "inside at data ({x}, {y}) → pixel ({px}, {py})");
+    }
+    // Just outside each edge (two pixels beyond it).
+    let (l, t) = f.to_pixel(2.0, 60.0);
+    let (r, b) = f.to_pixel(4.0, 20.0);
+    let mid = ((l + r) / 2.0, (t + b) / 2.0);
+    for (px, py) in [(l - 2.0, mid.1), (r + 2.0, mid.1), (mid.0, t - 2.0), (mid.0, b + 2.0)] {
+        assert_ne!(pixel(&rgb, w, px, py), RED, "outside at pixel ({px}, {py})");
+    }
+    // Pixels per data unit follow from the plot area: 2 m of x across 1/5 of its width.
+    assert!(((r - l) - f.width / 5.0).abs() < 1e-9);
+}
+
+#[test]
+fn a_line_is_drawn_at_its_data_position() {
+    let chart = linear_chart();
+    let img = chart.render().unwrap();
+    let f = chart.frame().unwrap();
+    for x in [1.5, 5.0, 8.5] {
+        let (px, py) = f.to_pixel(x, 80.0);
+        assert!(near(&img, px, py, 1, BLUE), "line missing at x = {x}");
+        assert!(!near(&img, px, py + 6.0, 2, BLUE), "line too thick or misplaced at x = {x}");
+    }
+    // Nothing beyond the line's end.
+    let (px, py) = f.to_pixel(9.5, 80.0);
+    assert!(!near(&img, px, py, 2, BLUE));
+}
+
+#[test]
+fn log_axes_map_decades_evenly() {
+    let chart = Chart::new(420, 320).x_log().y_log().x_range(1.0, 1e4).y_range(1e-2, 1e2).add(Series::scatter(&[100.0], &[1.0]).colour(GREEN).radius(3.0));
+    let f = chart.frame().unwrap();
+    let (px, py) = f.to_pixel(100.0, 1.0);
+    assert!((px - (f.left + f.width / 2.0)).abs() < 1e-9);
+    assert!((py - (f.top + f.height / 2.0)).abs() < 1e-9);
+    let img = chart.render().unwrap();
+    assert_eq!(img.get(px as usize, py as usize), GREEN);
+    assert_ne!(img.get((px + 8.0) as usize, py as usize), GREEN);
+}
+
+#[test]
+fn histogram_bars_rise_from_zero_to_their_counts() {
+    let chart = Chart::new(400, 300).add(Series::histogram(&[0.0, 1.0, 2.0, 3.0], &[2.0, 5.0, 1.0]).colour(BLUE).alpha(1.0));
+    let f = chart.frame().unwrap();
+    // The automatic range covers the bins and reaches down to zero.
+    assert!(f.x_range.0 < 0.0 && f.x_range.1 > 3.0 && f.y_range.0 < 0.0 && f.y_range.1 > 5.0);
+    let img = chart.render().unwrap();
+    let (px, top) = f.to_pixel(1.5, 5.0);
+    assert_eq!(img.get(px as usize, (top + 2.0) as usize), BLUE);
+    assert_eq!(img.get(px as usize, (f.py(0.0) - 2.0) as usize), BLUE);
+    assert_ne!(img.get(px as usize, (top - 3.0) as usize), BLUE);
+    // The third bar is one count high: its top is a fifth of the second's height.
+    let (qx, qtop) = f.to_pixel(2.5, 1.0);
+    assert_eq!(img.get(qx as usize, (qtop + 2.0) as usize), BLUE);
+    assert_ne!(img.get(qx as usize, (qtop - 3.0) as usize), BLUE);
+}
+
+#[test]
+fn bands_and_error_bars_cover_their_spans() {
+    let chart = Chart::new(400, 300)
+        .x_range(0.0, 4.0)
+        .y_range(0.0, 10.0)
+        .add(Series::band(&[0.0, 4.0], &[2.0, 2.0], &[4.0, 8.0]).colour(RED).alpha(1.0))
+        .add(Series::error_bars(&[3.0], &[1.0], &[0.5]).colour(BLUE));
+    let f = chart.frame().unwrap();
+    let img = chart.render().unwrap();
+    // At x = 2 the band spans 2..6.
+    let px = f.px(2.0);
+    assert_eq!(img.get(px as usize, f.py(5.5) as usize), RED);
+    assert_ne!(img.get(px as usize, f.py(6.5) as usize), RED);
+    assert_ne!(img.get(px as usize, f.py(1.5) as usize), RED);
+    // The error bar spans 0.5..1.5 at x = 3.
+    assert!(near(&img, f.px(3.0), f.py(1.2), 1, BLUE));
+    assert!(!near(&img, f.px(3.0), f.py(1.9), 1, BLUE));
+}
+
+#[test]
+fn text_is_drawn_in_the_margins() {
+    let dark = |img: &Image, rows: std::ops::Range<usize>| rows.flat_map(|y| (0..img.width).map(move |x| (x, y))).filter(|&(x, y)| img.get(x, y) == [0, 0, 0]).count();
+    let with = linear_chart().render().unwrap();
+    let without = linear_chart().title("").render().unwrap();
+    assert!(dark(&with, 0..30) > 100, "title pixels");
+    assert_eq!(dark(&without, 0..30), 0);
+    // Tick numbers below the x axis.
+    let f = linear_chart().frame().unwrap();
+    let below = (f.top + f.height) as usize + 8;
+    assert!(dark(&with, below..below + 8) > 50);
+}
+
+#[test]
+fn charts_tile_side_by_side() {
+    let c = |n: f64| Chart::new(300, 200).add(Series::histogram(&[0.0, 1.0], &[n]));
+    let img = tile(&[c(1.0), c(2.0), c(3.0)], 3).unwrap();
+    assert_eq!((img.width, img.height), (900, 200));
+    let img = tile(&[c(1.0), c(2.0), c(3.0)], 2).unwrap();
+    assert_eq!((img.width, img.height), (600, 400));
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("t.png");
+    save_tiled_png(&path, &[c(1.0), c(2.0)], 2).unwrap();
+    assert_eq!(decode(&path).0, 600);
+}
+
+#[test]
+fn bad_ranges_and_sizes_are_errors() {
+    let e = Chart::new(50, 40).render().unwrap_err();
+    assert!(e.contains("too small"), "{e}");
+    let e = Chart::new(400, 300).x_range(1.0, 1.0).render().unwrap_err();
+    assert!(e.contains("x range"), "{e}");
+    let e = Chart::new(400, 300).y_log().y_range(0.0, 1.0).render().unwrap_err();
+    assert!(e.contains("log axis"), "{e}");
+    let e = linear_chart().save_png(Path::new("/nonexistent-dir/c.png")).unwrap_err();
+    assert!(e.contains("cannot write"), "{e}");
+}
