@@ -8,5 +8,6 @@ pub mod analyze;
 pub mod equilibrate;
 pub mod fit_compaction;
 pub mod hugoniot;
+pub mod results_table;
 
 pub use hugoniot::{Hugoniot, HugoniotArgs, HugoniotPoint, Impact};
