@@ -153,7 +153,8 @@ fn cli_reads_results_by_column_name_and_reports_errors() {
     let doc: serde_json::Value = serde_json::from_str(&out).unwrap();
     let rows = doc["results"].as_array().unwrap();
     assert_eq!(rows.len(), 2);
-    let direct = equilibrate(&Case { a_mf: 0.5, t_chondrule: 500.0, t_matrix: 1100.0, phi_matrix: 0.3, length: 1e-3, kappa0: 1e-7 }, &Settings::default()).unwrap();
+    let direct =
+        equilibrate(&Case { a_mf: 0.5, t_chondrule: 500.0, t_matrix: 1100.0, phi_matrix: 0.3, length: 1e-3, kappa0: 1e-7 }, &Settings::default()).unwrap();
     assert_eq!(rows[0]["t_eq"].as_f64().unwrap(), direct.time);
 
     let json = dir.path().join("r.json");

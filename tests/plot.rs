@@ -131,7 +131,8 @@ fn bands_and_error_bars_cover_their_spans() {
 
 #[test]
 fn text_is_drawn_in_the_margins() {
-    let dark = |img: &Image, rows: std::ops::Range<usize>| rows.flat_map(|y| (0..img.width).map(move |x| (x, y))).filter(|&(x, y)| img.get(x, y) == [0, 0, 0]).count();
+    let dark =
+        |img: &Image, rows: std::ops::Range<usize>| rows.flat_map(|y| (0..img.width).map(move |x| (x, y))).filter(|&(x, y)| img.get(x, y) == [0, 0, 0]).count();
     let with = linear_chart().render().unwrap();
     let without = linear_chart().title("").render().unwrap();
     assert!(dark(&with, 0..30) > 100, "title pixels");

@@ -125,9 +125,8 @@ impl Rod {
             return Err("a segment needs at least two cells".into());
         }
         // Half cells in series: 1/G = Δx_i/(2K_i) + Δx_{i+1}/(2K_{i+1}).
-        rod.conductance = (0..rod.dx.len() - 1)
-            .map(|i| 1.0 / (rod.dx[i] / (2.0 * rod.conductivity[i]) + rod.dx[i + 1] / (2.0 * rod.conductivity[i + 1])))
-            .collect();
+        rod.conductance =
+            (0..rod.dx.len() - 1).map(|i| 1.0 / (rod.dx[i] / (2.0 * rod.conductivity[i]) + rod.dx[i + 1] / (2.0 * rod.conductivity[i + 1]))).collect();
         Ok(rod)
     }
 
@@ -319,10 +318,7 @@ impl Case {
         let lm = self.a_mf * self.length;
         let nc = ((cells as f64 * (1.0 - self.a_mf)).round() as usize).max(8);
         let nm = cells.saturating_sub(nc).max(8);
-        Rod::new(&[
-            Layer::porous_solid(lc, nc, 0.0, self.kappa0, self.t_chondrule),
-            Layer::porous_solid(lm, nm, self.phi_matrix, self.kappa0, self.t_matrix),
-        ])
+        Rod::new(&[Layer::porous_solid(lc, nc, 0.0, self.kappa0, self.t_chondrule), Layer::porous_solid(lm, nm, self.phi_matrix, self.kappa0, self.t_matrix)])
     }
 }
 

@@ -30,16 +30,7 @@ use raster::{Clip, GLYPH};
 use std::path::Path;
 
 /// Distinct colours for series that do not set one (a colour-blind-safe set).
-pub const PALETTE: [Rgb; 8] = [
-    [0, 114, 178],
-    [213, 94, 0],
-    [0, 158, 115],
-    [204, 121, 167],
-    [230, 159, 0],
-    [86, 180, 233],
-    [120, 120, 120],
-    [240, 228, 66],
-];
+pub const PALETTE: [Rgb; 8] = [[0, 114, 178], [213, 94, 0], [0, 158, 115], [204, 121, 167], [230, 159, 0], [86, 180, 233], [120, 120, 120], [240, 228, 66]];
 
 const BACKGROUND: Rgb = [255, 255, 255];
 const INK: Rgb = [0, 0, 0];
@@ -70,15 +61,39 @@ impl Default for Axis {
 /// What a series draws.
 #[derive(Clone, Debug)]
 enum Kind {
-    Line { xs: Vec<f64>, ys: Vec<f64> },
-    Scatter { xs: Vec<f64>, ys: Vec<f64> },
+    Line {
+        xs: Vec<f64>,
+        ys: Vec<f64>,
+    },
+    Scatter {
+        xs: Vec<f64>,
+        ys: Vec<f64>,
+    },
     /// Vertical bars from `lo` to `hi` at each `x`.
-    ErrorBars { xs: Vec<f64>, lo: Vec<f64>, hi: Vec<f64> },
-    Band { xs: Vec<f64>, lo: Vec<f64>, hi: Vec<f64> },
-    Rect { x: (f64, f64), y: (f64, f64) },
+    ErrorBars {
+        xs: Vec<f64>,
+        lo: Vec<f64>,
+        hi: Vec<f64>,
+    },
+    Band {
+        xs: Vec<f64>,
+        lo: Vec<f64>,
+        hi: Vec<f64>,
+    },
+    Rect {
+        x: (f64, f64),
+        y: (f64, f64),
+    },
     /// Bars over bins `edges[k]..edges[k+1]` of height `heights[k]`.
-    Bars { edges: Vec<f64>, heights: Vec<f64> },
-    Text { x: f64, y: f64, text: String },
+    Bars {
+        edges: Vec<f64>,
+        heights: Vec<f64>,
+    },
+    Text {
+        x: f64,
+        y: f64,
+        text: String,
+    },
 }
 
 /// Something drawn in a chart, made by one of the constructors and styled with the
@@ -162,9 +177,7 @@ impl Series {
     fn extent(&self) -> (Vec<f64>, Vec<f64>) {
         match &self.kind {
             Kind::Line { xs, ys } | Kind::Scatter { xs, ys } => (xs.clone(), ys.clone()),
-            Kind::ErrorBars { xs, lo, hi } | Kind::Band { xs, lo, hi } => {
-                (xs.iter().chain(xs).copied().collect(), lo.iter().chain(hi).copied().collect())
-            }
+            Kind::ErrorBars { xs, lo, hi } | Kind::Band { xs, lo, hi } => (xs.iter().chain(xs).copied().collect(), lo.iter().chain(hi).copied().collect()),
             // Infinite bounds ("this range and beyond") are dropped by `resolve`.
             Kind::Rect { x, y } => (vec![x.0, x.1], vec![y.0, y.1]),
             Kind::Text { x, y, .. } => (vec![*x], vec![*y]),

@@ -63,12 +63,7 @@ pub fn fill_rect(img: &mut Image, clip: &Clip, xa: f64, ya: f64, xb: f64, yb: f6
 fn clip_segment(p: (f64, f64), q: (f64, f64), clip: &Clip, pad: f64) -> Option<((f64, f64), (f64, f64))> {
     let (dx, dy) = (q.0 - p.0, q.1 - p.1);
     let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
-    let edges = [
-        (-dx, p.0 - (clip.x0 as f64 - pad)),
-        (dx, clip.x1 as f64 + pad - p.0),
-        (-dy, p.1 - (clip.y0 as f64 - pad)),
-        (dy, clip.y1 as f64 + pad - p.1),
-    ];
+    let edges = [(-dx, p.0 - (clip.x0 as f64 - pad)), (dx, clip.x1 as f64 + pad - p.0), (-dy, p.1 - (clip.y0 as f64 - pad)), (dy, clip.y1 as f64 + pad - p.1)];
     for (den, num) in edges {
         if den == 0.0 {
             if num < 0.0 {
