@@ -3,7 +3,7 @@
 
 use crate::config::{Scene, load_scene};
 use crate::error::*;
-use crate::run::{RunOptions, install_signal_handlers, run};
+use crate::run::{CheckpointOptions, RunOptions, install_signal_handlers, run_checkpointed};
 use crate::setup;
 use clap::{Args, Parser, Subcommand};
 use std::path::{Path, PathBuf};
@@ -159,9 +159,29 @@ pub struct RunArgs {
     /// No progress bar and no summary line.
     #[arg(short, long)]
     pub quiet: bool,
-    /// Overwrite an existing output file.
+    /// Overwrite an existing output file (and checkpoint file).
     #[arg(long)]
     pub force: bool,
+    /// Write a restartable checkpoint every N cycles (`500`), every wall-clock
+    /// interval (`90s`, `10m`, `2h`), or both (`500,10m`); also when stopped by
+    /// SIGINT/SIGTERM, by --stop-at, or by a failed output write. Each replaces the
+    /// last, atomically.
+    #[arg(long, value_name = "CYCLES|TIME", value_parser = crate::checkpoint::parse_every)]
+    pub checkpoint_every: Option<crate::checkpoint::Every>,
+    /// Checkpoint file [default: OUT with extension .ckpt].
+    #[arg(long, value_name = "FILE")]
+    pub checkpoint: Option<PathBuf>,
+    /// Stop once CYCLE cycles are complete, with a checkpoint (exit 0; the output
+    /// stays OUT.partial until a restart finishes it).
+    #[arg(long, value_name = "CYCLE")]
+    pub stop_at: Option<u64>,
+    /// Continue the run that wrote checkpoint FILE, with the same scene and --set
+    /// overrides (refused otherwise), to bit-identical results. Without -o it
+    /// continues into that run's own OUT.partial: records up to the checkpoint are
+    /// kept, later snapshots and tracer samples are dropped and written again. With
+    /// -o NEW, the old OUT.partial is copied to NEW.partial and left as it was.
+    #[arg(long, value_name = "FILE")]
+    pub restart: Option<PathBuf>,
 }
 
 /// Entry point of the binary; returns the exit code.
@@ -211,6 +231,13 @@ fn cmd_run(a: RunArgs) -> i32 {
         Err(code) => return code,
     };
     let output = a.output.clone().unwrap_or_else(|| default_output(&a.scene.scene));
+    let ck = CheckpointOptions {
+        every: a.checkpoint_every.unwrap_or_default(),
+        path: a.checkpoint.clone(),
+        restart: a.restart.clone(),
+        restart_into: a.output.clone(),
+        stop_at_cycle: a.stop_at,
+    };
     let opts = RunOptions {
         output,
         threads: a.threads.map(usize::from),
@@ -219,7 +246,7 @@ fn cmd_run(a: RunArgs) -> i32 {
         command_line: std::env::args().collect::<Vec<_>>().join(" "),
     };
     install_signal_handlers();
-    match run(&scene, &a.scene.scene, &text, &opts) {
+    match run_checkpointed(&scene, &a.scene.scene, &text, &opts, &ck) {
         Err(e) => {
             eprintln!("error: {e}");
             EXIT_INPUT
@@ -239,6 +266,12 @@ fn cmd_run(a: RunArgs) -> i32 {
                 if s.void_insertions > 0 { format!(", {} tension failures", s.void_insertions) } else { String::new() }
             );
             match (&r.failure, r.signal) {
+                (Some(why), _) if r.stopped_as_asked => {
+                    if !a.quiet {
+                        eprintln!("mesoshock: {why}; {line}; continue with --restart {}", r.checkpoint.as_ref().map_or("?".into(), |p| p.display().to_string()));
+                    }
+                    EXIT_OK
+                }
                 (None, _) => {
                     if !a.quiet {
                         eprintln!("mesoshock: done: {line} → {}", r.path.display());

@@ -15,6 +15,7 @@ const G: isize = GHOST as isize;
 
 /// A uniform 2D Cartesian grid (plane strain, unit depth along z).
 #[derive(Clone, Debug, PartialEq)]
+#[derive(serde::Serialize, serde::Deserialize)]
 pub struct Grid {
     /// Cells along x.
     pub nx: usize,

@@ -1,6 +1,7 @@
 //! The `run` job: set up a scene, advance it to its end time, write the HDF5 run
 //! file as it goes (snapshots flushed at every output time), and summarise.
 
+use crate::checkpoint::{self, CheckpointError, Every, RunProgress};
 use crate::config::Scene;
 use crate::hydro::{Solver, Totals};
 use crate::output::hdf5::{Centring, DiagnosticsSeries, FieldData, OutputError, Provenance, RunSummary, RunWriter, Snapshot};
@@ -38,6 +39,41 @@ pub struct RunReport {
     pub signal: Option<i32>,
     /// The stage list the run used.
     pub stages: Vec<&'static str>,
+    /// The last checkpoint this run wrote, if any.
+    pub checkpoint: Option<PathBuf>,
+    /// True when the run stopped where `--stop-at` asked (with a checkpoint).
+    pub stopped_as_asked: bool,
+}
+
+/// Checkpoints and restarts of a run (all off by default).
+#[derive(Clone, Debug, Default)]
+pub struct CheckpointOptions {
+    /// When to write checkpoints (none when both are None).
+    pub every: Every,
+    /// Checkpoint file [default: the output's name with extension `.ckpt`].
+    pub path: Option<PathBuf>,
+    /// Continue from this checkpoint.
+    pub restart: Option<PathBuf>,
+    /// On a restart, continue into this run file instead of the checkpoint's own
+    /// (its records up to the checkpoint are copied first).
+    pub restart_into: Option<PathBuf>,
+    /// Stop once this many cycles are complete, writing a checkpoint there.
+    pub stop_at_cycle: Option<u64>,
+}
+
+impl CheckpointOptions {
+    fn enabled(&self) -> bool {
+        self.every.cycles.is_some() || self.every.wall.is_some() || self.stop_at_cycle.is_some()
+    }
+}
+
+/// Why a run could not start.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    #[error(transparent)]
+    Checkpoint(#[from] CheckpointError),
 }
 
 /// Set by the signal handlers: 0 = keep going, else the signal number.
@@ -232,31 +268,90 @@ fn solver_clamps(s: &Solver) -> u64 {
     total
 }
 
-/// Runs `scene`. Errors before the first cycle (bad output path, existing file) are
-/// `Err`; a failure or interruption during the run is reported in the `RunReport`
-/// with the output kept and marked incomplete.
+/// Runs `scene` without checkpoints. Errors before the first cycle (bad output
+/// path, existing file) are `Err`; a failure or interruption during the run is
+/// reported in the `RunReport` with the output kept and marked incomplete.
 pub fn run(scene: &Scene, scene_path: &Path, scene_text: &str, opts: &RunOptions) -> Result<RunReport, OutputError> {
-    let wall = Instant::now();
-    let mut solver = setup::solver(scene);
-    let g = solver.state.grid.clone();
-    let prov = Provenance {
-        version: env!("CARGO_PKG_VERSION").to_string(),
-        command_line: opts.command_line.clone(),
-        scene_path: scene_path.display().to_string(),
-        scene_text: scene_text.to_string(),
-        seed: scene.mesoscale.as_ref().map(|m| m.seed),
-    };
-    let mut writer = RunWriter::create(&opts.output, &prov, &g.x_nodes(), &g.y_nodes(), opts.force)?;
-    let png = PngOutput { stem: opts.output.with_extension(""), fields: &scene.output.png };
-    if let (Some(t), Some(m)) = (&solver.tracers, &solver.materials) {
-        tracer_output::write_table(&writer, t, &m.names, &setup::plate_names(scene))?;
+    match run_checkpointed(scene, scene_path, scene_text, opts, &CheckpointOptions::default()) {
+        Ok(r) => Ok(r),
+        Err(RunError::Output(e)) => Err(e),
+        Err(RunError::Checkpoint(e)) => Err(OutputError::InvalidPath { path: e.path, reason: e.reason }),
     }
-    let sample_every = scene.tracers.as_ref().map_or(u64::MAX, |t| t.sample_every);
-    let stages: Vec<&'static str> = solver.stages().iter().map(|s| s.name()).collect();
-    if opts.progress {
-        eprintln!("mesoshock: stages: {}", stages.join(" → "));
+}
+
+/// Outputs a completed cycle still owes (set before they are written, cleared as
+/// each is done), so that a checkpoint taken after a failed write retries it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PendingOutputs {
+    pub tracer_sample: bool,
+    pub snapshot: bool,
+}
+
+/// Everything the loop carries besides the solver; `progress` is what a checkpoint
+/// stores.
+struct Loop<'a> {
+    scene: &'a Scene,
+    progress: RunProgress,
+    pending: PendingOutputs,
+    times: Vec<f64>,
+    writer: RunWriter,
+    png: PngOutput<'a>,
+    checkpoint_path: Option<PathBuf>,
+    last_checkpoint: Option<(u64, Instant)>,
+    written_checkpoint: Option<PathBuf>,
+    wall: Instant,
+    clamps_at_start: u64,
+}
+
+impl Loop<'_> {
+    /// Writes what the last cycle owes: a tracer sample, then a snapshot.
+    fn flush(&mut self, solver: &mut Solver) -> Result<(), OutputError> {
+        if self.pending.tracer_sample {
+            sample_tracers(&self.writer, solver)?;
+            self.progress.tracer_samples += 1;
+            self.pending.tracer_sample = false;
+        }
+        if self.pending.snapshot {
+            let index = self.progress.next_snapshot;
+            // A snapshot committed before its XDMF refresh failed is not written twice.
+            if !self.writer.snapshot_entries().iter().any(|e| e.0 == index) {
+                write_snapshot(&mut self.writer, solver, index, &self.progress.diag, &self.png)?;
+            }
+            self.progress.next_snapshot += 1;
+            self.pending.snapshot = false;
+        }
+        Ok(())
     }
 
+    fn checkpoint_due(&self, solver: &Solver, every: &Every) -> bool {
+        let Some((cycle, at)) = self.last_checkpoint else { return false };
+        let c = solver.state.cycle;
+        c > cycle && (every.cycles.is_some_and(|n| c % n == 0) || every.wall.is_some_and(|w| at.elapsed() >= w))
+    }
+
+    /// Writes a checkpoint of the state at the end of the last cycle.
+    fn checkpoint(&mut self, solver: &Solver, compute_seconds: f64) -> Result<(), CheckpointError> {
+        let Some(path) = self.checkpoint_path.clone() else { return Ok(()) };
+        let mut p = self.progress.clone();
+        p.compute_seconds += compute_seconds;
+        p.wall_seconds += self.wall.elapsed().as_secs_f64();
+        p.eos_clamps += solver_clamps(solver).saturating_sub(self.clamps_at_start);
+        p.snapshots = self.writer.snapshot_entries().to_vec();
+        p.pending = self.pending;
+        checkpoint::write(&path, self.scene, solver, &p)?;
+        self.last_checkpoint = Some((solver.state.cycle, Instant::now()));
+        self.written_checkpoint = Some(path);
+        Ok(())
+    }
+}
+
+/// A run error during the loop: (reason, signal, whether the state may be
+/// checkpointed).
+type Stop = (String, Option<i32>, bool);
+
+/// Runs `scene` with checkpoints and restarts as `ck` says.
+pub fn run_checkpointed(scene: &Scene, scene_path: &Path, scene_text: &str, opts: &RunOptions, ck: &CheckpointOptions) -> Result<RunReport, RunError> {
+    let wall = Instant::now();
     let pool = {
         let mut b = rayon::ThreadPoolBuilder::new();
         if let Some(n) = opts.threads {
@@ -265,88 +360,213 @@ pub fn run(scene: &Scene, scene_path: &Path, scene_text: &str, opts: &RunOptions
         b.build().expect("thread pool")
     };
     let threads = pool.current_num_threads();
-    let times = output_times(scene);
+    let fresh = pool.install(|| setup::solver(scene));
+    let g = fresh.state.grid.clone();
+    let png_fields = &scene.output.png;
+    let (mut solver, mut lp) = match &ck.restart {
+        None => {
+            let prov = Provenance {
+                version: env!("CARGO_PKG_VERSION").to_string(),
+                command_line: opts.command_line.clone(),
+                scene_path: scene_path.display().to_string(),
+                scene_text: scene_text.to_string(),
+                seed: scene.mesoscale.as_ref().map(|m| m.seed),
+            };
+            let checkpoint_path = ck.enabled().then(|| ck.path.clone().unwrap_or_else(|| opts.output.with_extension("ckpt")));
+            if let Some(p) = &checkpoint_path {
+                refuse_existing_checkpoint(p, opts.force, None)?;
+            }
+            let writer = RunWriter::create(&opts.output, &prov, &g.x_nodes(), &g.y_nodes(), opts.force)?;
+            if let (Some(t), Some(m)) = (&fresh.tracers, &fresh.materials) {
+                tracer_output::write_table(&writer, t, &m.names, &setup::plate_names(scene))?;
+            }
+            let mut progress = RunProgress { output: opts.output.clone(), ..Default::default() };
+            progress.initial = pool.install(|| fresh.totals());
+            push_diag(&mut progress.diag, &fresh, &progress.initial, 0.0);
+            let png = PngOutput { stem: opts.output.with_extension(""), fields: png_fields };
+            let lp = Loop {
+                scene,
+                progress,
+                pending: PendingOutputs { tracer_sample: true, snapshot: true },
+                times: output_times(scene),
+                writer,
+                png,
+                last_checkpoint: checkpoint_path.as_ref().map(|_| (0, Instant::now())),
+                checkpoint_path,
+                written_checkpoint: None,
+                wall,
+                clamps_at_start: 0,
+            };
+            (fresh, lp)
+        }
+        Some(file) => resume(scene, opts, ck, file, fresh, wall)?,
+    };
+    let stages: Vec<&'static str> = solver.stages().iter().map(|s| s.name()).collect();
+    if opts.progress {
+        eprintln!("mesoshock: stages: {}", stages.join(" → "));
+    }
+    let sample_every = scene.tracers.as_ref().map_or(u64::MAX, |t| t.sample_every);
     let t_end = scene.time.end;
     let every = scene.output.diagnostics_every;
     let max_cycles = scene.time.max_cycles.unwrap_or(u64::MAX);
-    let progress = Progress::new(opts.progress, t_end);
-
-    let mut diag = DiagnosticsSeries::default();
-    let initial = pool.install(|| solver.totals());
-    push_diag(&mut diag, &solver, &initial, 0.0);
+    let progress_bar = Progress::new(opts.progress, t_end);
     let mut compute_seconds = 0.0;
-    let outcome: Result<(), (String, Option<i32>)> = pool.install(|| {
-        write_snapshot(&mut writer, &mut solver, 0, &diag, &png).map_err(|e| (e.to_string(), None))?;
-        sample_tracers(&writer, &solver).map_err(|e| (e.to_string(), None))?;
-        let mut next = 1;
-        let mut ke_loss_since = 0.0;
-        while next < times.len() {
+    let mut stopped_as_asked = false;
+    let outcome: Result<(), Stop> = pool.install(|| {
+        let output_failed = |e: OutputError| (e.to_string(), None, true);
+        lp.flush(&mut solver).map_err(output_failed)?;
+        while lp.progress.next_snapshot < lp.times.len() {
+            let cycle = solver.state.cycle;
+            if lp.checkpoint_due(&solver, &ck.every) {
+                lp.checkpoint(&solver, compute_seconds).map_err(|e| (e.to_string(), None, false))?;
+            }
+            if ck.stop_at_cycle.is_some_and(|k| cycle >= k) {
+                stopped_as_asked = true;
+                return Err((format!("stopped at cycle {cycle} as asked (--stop-at)"), None, true));
+            }
             let sig = STOP_SIGNAL.load(Ordering::SeqCst);
             if sig != 0 {
-                return Err((format!("interrupted by signal {sig} at cycle {}", solver.state.cycle), Some(sig)));
+                return Err((format!("interrupted by signal {sig} at cycle {cycle}"), Some(sig), true));
             }
-            if solver.state.cycle >= max_cycles {
+            if cycle >= max_cycles {
                 // The scene's own stop condition: write the final state and end normally.
-                if solver.state.time < times[times.len() - 1] {
+                if solver.state.time < lp.times[lp.times.len() - 1] {
                     let tot = solver.totals();
-                    if diag.cycle.last() != Some(&solver.state.cycle) {
-                        push_diag(&mut diag, &solver, &tot, ke_loss_since);
+                    if lp.progress.diag.cycle.last() != Some(&cycle) {
+                        push_diag(&mut lp.progress.diag, &solver, &tot, lp.progress.ke_loss_since);
                     }
-                    write_snapshot(&mut writer, &mut solver, next, &diag, &png).map_err(|e| (e.to_string(), None))?;
+                    let index = lp.progress.next_snapshot;
+                    write_snapshot(&mut lp.writer, &mut solver, index, &lp.progress.diag, &lp.png).map_err(|e| (e.to_string(), None, false))?;
                 }
                 break;
             }
-            let t_stop = times[next];
-            let diagnose = (solver.state.cycle + 1) % every == 0;
+            let t_stop = lp.times[lp.progress.next_snapshot];
+            let diagnose = (cycle + 1) % every == 0;
             let t0 = Instant::now();
-            let info = solver.cycle(t_stop, diagnose).map_err(|e| (e.to_string(), None))?;
+            let info = solver.cycle(t_stop, diagnose).map_err(|e| (e.to_string(), None, false))?;
             compute_seconds += t0.elapsed().as_secs_f64();
-            ke_loss_since += info.remap_ke_loss.unwrap_or(0.0);
+            lp.progress.ke_loss_since += info.remap_ke_loss.unwrap_or(0.0);
             let at_output = solver.state.time >= t_stop;
             if diagnose || at_output {
                 let tot = solver.totals();
-                push_diag(&mut diag, &solver, &tot, ke_loss_since);
-                ke_loss_since = 0.0;
+                push_diag(&mut lp.progress.diag, &solver, &tot, lp.progress.ke_loss_since);
+                lp.progress.ke_loss_since = 0.0;
             }
-            progress.update(solver.state.cycle, solver.state.time, info.dt);
-            if at_output || solver.state.cycle % sample_every == 0 {
-                sample_tracers(&writer, &solver).map_err(|e| (e.to_string(), None))?;
-            }
-            if at_output {
-                write_snapshot(&mut writer, &mut solver, next, &diag, &png).map_err(|e| (e.to_string(), None))?;
-                next += 1;
-            }
+            progress_bar.update(solver.state.cycle, solver.state.time, info.dt);
+            lp.pending = PendingOutputs { tracer_sample: at_output || solver.state.cycle % sample_every == 0, snapshot: at_output };
+            lp.flush(&mut solver).map_err(output_failed)?;
         }
         Ok(())
     });
-    progress.finish();
+    progress_bar.finish();
 
+    let mut failure = None;
+    let mut signal = None;
+    if let Err((reason, sig, sound)) = outcome {
+        let mut reason = reason;
+        if sound && lp.checkpoint_path.is_some() {
+            match lp.checkpoint(&solver, compute_seconds) {
+                Ok(()) => reason.push_str(&format!("; checkpoint at cycle {} in {}", solver.state.cycle, lp.checkpoint_path.as_ref().expect("path").display())),
+                Err(e) => reason.push_str(&format!("; and no checkpoint could be written: {e}")),
+            }
+        }
+        failure = Some(reason);
+        signal = sig;
+    }
     let last = pool.install(|| solver.totals());
+    let initial = lp.progress.initial;
     let cycles = solver.state.cycle;
+    let compute_total = lp.progress.compute_seconds + compute_seconds;
     let rel = |a: f64, b: f64| if b != 0.0 { (a - b) / b.abs() } else { a - b };
     let summary = RunSummary {
         cycles,
         model_time: solver.state.time,
-        wall_seconds: wall.elapsed().as_secs_f64(),
-        cell_updates_per_second: if compute_seconds > 0.0 { (g.cells() as f64 * cycles as f64) / compute_seconds } else { 0.0 },
+        wall_seconds: lp.progress.wall_seconds + wall.elapsed().as_secs_f64(),
+        cell_updates_per_second: if compute_total > 0.0 { (g.cells() as f64 * cycles as f64) / compute_total } else { 0.0 },
         mass_drift: rel(last.mass, initial.mass),
         energy_drift: rel(last.total_energy(), initial.total_energy()),
         momentum_drift: [(last.momentum_x - initial.momentum_x) / initial.mass, (last.momentum_y - initial.momentum_y) / initial.mass],
         threads,
-        eos_clamps: solver_clamps(&solver),
+        eos_clamps: lp.progress.eos_clamps + solver_clamps(&solver).saturating_sub(lp.clamps_at_start),
         void_insertions: solver.materials.as_ref().map_or(0, |m| m.void_insertions),
     };
     if let Some(t) = &solver.tracers {
-        tracer_output::finish(&writer, t, outcome.is_ok())?;
+        tracer_output::finish(&lp.writer, t, failure.is_none())?;
     }
-    match outcome {
-        Ok(()) => {
-            let path = writer.finish(&summary, &diag)?;
-            Ok(RunReport { path, summary, failure: None, signal: None, stages })
-        }
-        Err((reason, signal)) => {
-            let path = writer.abort(&summary, &diag, &reason)?;
-            Ok(RunReport { path, summary, failure: Some(reason), signal, stages })
+    let checkpoint = lp.written_checkpoint.clone();
+    let path = match &failure {
+        None => lp.writer.finish(&summary, &lp.progress.diag)?,
+        Some(reason) => lp.writer.abort(&summary, &lp.progress.diag, reason)?,
+    };
+    Ok(RunReport { path, summary, failure, signal, stages, checkpoint, stopped_as_asked })
+}
+
+/// Refuses to overwrite an existing checkpoint file without `--force`, except the
+/// one the run restarts from.
+fn refuse_existing_checkpoint(path: &Path, force: bool, restarted_from: Option<&Path>) -> Result<(), CheckpointError> {
+    let same = restarted_from.is_some_and(|r| r.canonicalize().ok() == path.canonicalize().ok());
+    if path.exists() && !force && !same {
+        return Err(CheckpointError { path: path.to_path_buf(), reason: "exists (use --force to overwrite)".into() });
+    }
+    Ok(())
+}
+
+/// Sets up a restart from `file`: the solver and loop state of the checkpoint, and
+/// the run file opened where the checkpoint left it.
+fn resume<'a>(scene: &'a Scene, opts: &RunOptions, ck: &CheckpointOptions, file: &Path, fresh: Solver, wall: Instant) -> Result<(Solver, Loop<'a>), RunError> {
+    let (solver, progress, header) = checkpoint::read(file, scene, fresh)?;
+    let output = ck.restart_into.clone().unwrap_or_else(|| progress.output.clone());
+    if output != progress.output {
+        copy_run_file(&progress.output, &output, opts.force)?;
+    }
+    let checkpoint_path = ck.enabled().then(|| ck.path.clone().unwrap_or_else(|| output.with_extension("ckpt")));
+    if let Some(p) = &checkpoint_path {
+        refuse_existing_checkpoint(p, opts.force, Some(file))?;
+    }
+    let g = &solver.state.grid;
+    let writer = RunWriter::resume(&output, &g.x_nodes(), &g.y_nodes(), progress.snapshots.clone())?;
+    if let Some(t) = &solver.tracers {
+        tracer_output::resume(&writer, progress.tracer_samples, t.len())?;
+    }
+    let note = format!("cycle {} from {}: {}", header.cycle, file.display(), opts.command_line);
+    writer.edit("recording the restart", |root| {
+        let before = match root.attrs()?.get("restarts") {
+            Some(hdf5_pure::AttrValue::VarLenString(s)) | Some(hdf5_pure::AttrValue::String(s)) => format!("{s}\n"),
+            _ => String::new(),
+        };
+        root.set_attr("restarts", hdf5_pure::AttrValue::VarLenString(format!("{before}{note}")))
+    })?;
+    let clamps_at_start = solver_clamps(&solver);
+    let lp = Loop {
+        scene,
+        pending: progress.pending,
+        progress: RunProgress { output: output.clone(), ..progress },
+        times: output_times(scene),
+        writer,
+        png: PngOutput { stem: output.with_extension(""), fields: &scene.output.png },
+        last_checkpoint: checkpoint_path.as_ref().map(|_| (header.cycle, Instant::now())),
+        checkpoint_path,
+        written_checkpoint: None,
+        wall,
+        clamps_at_start,
+    };
+    Ok((solver, lp))
+}
+
+/// Copies the interrupted run file of a checkpoint (`from`, at its `.partial` name)
+/// to `to`'s `.partial` name, so a restart can continue into a new file and leave
+/// the old one as it was.
+fn copy_run_file(from: &Path, to: &Path, force: bool) -> Result<(), OutputError> {
+    let partial = |p: &Path| {
+        let mut n = p.file_name().map(|n| n.to_os_string()).unwrap_or_default();
+        n.push(".partial");
+        p.with_file_name(n)
+    };
+    let (src, dst) = (partial(from), partial(to));
+    for p in [to, dst.as_path()] {
+        if p.exists() && !force {
+            return Err(OutputError::Exists { path: p.to_path_buf() });
         }
     }
+    std::fs::copy(&src, &dst).map(|_| ()).map_err(|source| OutputError::Io { path: src.clone(), action: format!("copying to {}", dst.display()), source })
 }

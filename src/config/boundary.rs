@@ -7,6 +7,7 @@ use std::fmt;
 
 /// The kinds of boundary the solver knows.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(serde::Serialize, serde::Deserialize)]
 pub enum BoundaryKind {
     /// Reflecting wall: zero normal velocity, mirrored thermodynamic state.
     FreeSlip,

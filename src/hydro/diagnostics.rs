@@ -8,6 +8,7 @@ use crate::grid::Grid;
 
 /// Totals at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(serde::Serialize, serde::Deserialize)]
 pub struct Totals {
     pub mass: f64,
     pub momentum_x: f64,

@@ -27,8 +27,11 @@ use crate::porosity::EpsAlpha;
 pub const F_EPS: f64 = 1e-12;
 
 /// Per-material fields at the start of the cycle (`0`) and during the step (`1`).
+#[derive(serde::Serialize, serde::Deserialize)]
 pub struct MaterialState {
     pub names: Vec<String>,
+    /// Not in a checkpoint: rebuilt from the scene, whose hash the checkpoint holds.
+    #[serde(skip)]
     pub eos: Vec<Eos>,
     /// Minimum (most tensile) pressure of each material (Pa), if it can fail.
     pub min_pressure: Vec<Option<f64>>,

@@ -34,6 +34,7 @@ use materials::MaterialState;
 
 /// Sweep direction of the split remap.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(serde::Serialize, serde::Deserialize)]
 pub enum Direction {
     X,
     Y,
@@ -50,6 +51,7 @@ impl Direction {
 }
 
 /// Scratch arrays owned by the solver, allocated once (no allocation in the cycle).
+#[derive(serde::Serialize, serde::Deserialize)]
 pub struct Workspace {
     pub vol_flux_x: Vec<f64>,
     pub vol_flux_y: Vec<f64>,
@@ -109,6 +111,7 @@ impl Workspace {
 
 /// Numerical parameters of the cycle.
 #[derive(Clone, Debug, PartialEq)]
+#[derive(serde::Serialize, serde::Deserialize)]
 pub struct Params {
     /// Courant number.
     pub cfl: f64,
@@ -134,6 +137,7 @@ pub struct Params {
 
 /// The stages a cycle can contain, in cycle order.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(serde::Serialize, serde::Deserialize)]
 pub enum Stage {
     Eos,
     Viscosity,
@@ -254,9 +258,12 @@ pub struct CycleInfo {
 }
 
 /// Owns the state and advances it.
+#[derive(serde::Serialize, serde::Deserialize)]
 pub struct Solver {
     pub state: State,
     pub ws: Workspace,
+    /// Not in a checkpoint: rebuilt from the scene, whose hash the checkpoint holds.
+    #[serde(skip, default = "crate::checkpoint::unrestored_eos")]
     pub eos: Eos,
     /// Per-material fields, present when the scene has several materials or void.
     pub materials: Option<MaterialState>,

@@ -15,6 +15,7 @@ use crate::grid::Grid;
 use crate::strength::{self, Deviator, StrengthParams};
 
 /// Cell stress state (level 0) and scratch for the remap.
+#[derive(serde::Serialize, serde::Deserialize)]
 pub struct StressState {
     pub sxx: Vec<f64>,
     pub syy: Vec<f64>,

@@ -34,7 +34,8 @@ use std::path::{Path, PathBuf};
 
 use hdf5_pure::{AttrValue, DatasetBuilder, File, FileAccessProperties, FileBuilder, FileLocking, Group, MaxExtent};
 
-use super::xdmf::{SnapshotEntry, write_xdmf};
+pub use super::xdmf::SnapshotEntry;
+use super::xdmf::write_xdmf;
 
 /// Value of the root `units` attribute: every quantity in the file is SI.
 pub const UNITS_DESCRIPTION: &str = "SI (m, kg, s, Pa, J/kg, K)";
@@ -73,6 +74,7 @@ pub struct Provenance {
 /// Where on the grid a field lives: cell centres `(ny, nx)` or nodes
 /// (cell corners) `(ny+1, nx+1)`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(serde::Serialize, serde::Deserialize)]
 pub enum Centring {
     /// Cell-centred (density, pressure, ...): shape `(ny, nx)`.
     Cell,
@@ -128,6 +130,7 @@ pub struct Snapshot<'a> {
 /// Time series of global diagnostics, one entry per sample (all series should
 /// have the same length). Extensive quantities are per unit depth in z.
 #[derive(Default, Clone, Debug)]
+#[derive(serde::Serialize, serde::Deserialize)]
 pub struct DiagnosticsSeries {
     /// Cycle number of each sample (dimensionless).
     pub cycle: Vec<u64>,
@@ -482,6 +485,55 @@ impl RunWriter {
         })?;
         self.write_xdmf_for(&self.partial_path)?;
         Ok(self.partial_path)
+    }
+
+    /// The snapshots written so far (index, time, fields), as the XDMF lists them.
+    pub fn snapshot_entries(&self) -> &[SnapshotEntry] {
+        &self.snapshots
+    }
+
+    /// Reopens the `.partial` file of an interrupted run (beside `final_path`) to
+    /// continue it from a checkpoint that had written `snapshots`: later snapshot
+    /// groups are deleted, `incomplete_reason` is removed, and the diagnostics are
+    /// treated as unknown, so the next write replaces them with the checkpoint's
+    /// series. The caller trims the tracer streams.
+    pub fn resume(final_path: &Path, x_nodes: &[f64], y_nodes: &[f64], snapshots: Vec<SnapshotEntry>) -> Result<Self, OutputError> {
+        let file_name = final_path
+            .file_name()
+            .ok_or_else(|| OutputError::InvalidPath { path: final_path.to_path_buf(), reason: "the path has no file name".into() })?;
+        let mut partial_name = file_name.to_os_string();
+        partial_name.push(".partial");
+        let partial_path = final_path.with_file_name(partial_name);
+        if !partial_path.is_file() {
+            return Err(OutputError::InvalidPath {
+                path: partial_path,
+                reason: "the run file to continue is not there (a restart continues the .partial file of the interrupted run)".into(),
+            });
+        }
+        let w = RunWriter {
+            final_path: final_path.to_path_buf(),
+            xmf_path: xmf_path_for(final_path),
+            partial_path,
+            x_nodes: x_nodes.to_vec(),
+            y_nodes: y_nodes.to_vec(),
+            deflate: Some(DEFAULT_DEFLATE_LEVEL),
+            snapshots,
+            diag_written: DiagnosticsSeries::default(),
+        };
+        let keep: Vec<String> = w.snapshots.iter().map(|s| format!("{:06}", s.0)).collect();
+        w.edit("dropping the records past the checkpoint", |root| {
+            for name in root.group("fields")?.groups()? {
+                if !keep.contains(&name) {
+                    root.delete(&format!("fields/{name}"))?;
+                }
+            }
+            if root.attrs()?.contains_key("incomplete_reason") {
+                root.remove_attr("incomplete_reason")?;
+            }
+            Ok(())
+        })?;
+        w.write_xdmf_for(&w.partial_path)?;
+        Ok(w)
     }
 
     /// The `.partial` path the file lives at until [`finish`](Self::finish).

@@ -46,22 +46,65 @@ pub fn write_table(w: &RunWriter, t: &Tracers, material_names: &[String], plate_
             f64_dataset(root, &format!("tracers/{name}"), data, unit)?;
         }
         root.create_group("tracers/stream")?;
-        root.create_dataset("tracers/stream/time", |b| {
-            b.with_f64_data(&[]).with_shape(&[0]).with_maxshape(&[MaxExtent::Unlimited]).with_chunks(&[256]).set_attr("units", AttrValue::String("s".into()));
+        create_streams(root, n, &[], &|_| Vec::new())
+    })
+}
+
+/// Creates `/tracers/stream/time` holding `times` and each history stream holding
+/// `values(q)`.
+fn create_streams(root: &Group, n: usize, times: &[f64], values: &dyn Fn(&str) -> Vec<f64>) -> Result<(), hdf5_pure::Error> {
+    root.create_dataset("tracers/stream/time", |b| {
+        b.with_f64_data(times)
+            .with_shape(&[times.len() as u64])
+            .with_maxshape(&[MaxExtent::Unlimited])
+            .with_chunks(&[256])
+            .set_attr("units", AttrValue::String("s".into()));
+    })?;
+    for (q, unit) in HISTORY {
+        let data = values(q);
+        root.create_dataset(&format!("tracers/stream/{q}"), |b| {
+            b.with_f64_data(&data)
+                .with_shape(&[data.len() as u64])
+                .with_maxshape(&[MaxExtent::Unlimited])
+                .with_chunks(&[stream_chunk(n)])
+                .with_shuffle()
+                .with_deflate(1)
+                .set_attr("units", AttrValue::String(unit.into()))
+                .set_attr("layout", AttrValue::String(format!("time-major: reshape to (-1, {n})")));
         })?;
-        for (q, unit) in HISTORY {
-            root.create_dataset(&format!("tracers/stream/{q}"), |b| {
-                b.with_f64_data(&[])
-                    .with_shape(&[0])
-                    .with_maxshape(&[MaxExtent::Unlimited])
-                    .with_chunks(&[stream_chunk(n)])
-                    .with_shuffle()
-                    .with_deflate(1)
-                    .set_attr("units", AttrValue::String(unit.into()))
-                    .set_attr("layout", AttrValue::String(format!("time-major: reshape to (-1, {n})")));
-            })?;
+    }
+    Ok(())
+}
+
+/// Prepares the tracer records of an interrupted run file for a restart from a
+/// checkpoint that had written `samples` history samples of `n` tracers: the streams
+/// are cut back to those samples and the peaks and final volumes an aborted run
+/// wrote are removed (the finished run writes them again).
+pub fn resume(w: &RunWriter, samples: u64, n: usize) -> Result<(), OutputError> {
+    w.edit("cutting the tracer streams back to the checkpoint", |root| {
+        let stored = root.dataset("tracers/stream/time")?.shape()?[0];
+        if stored < samples {
+            return Err(hdf5_pure::Error::Shape(format!("the run file holds {stored} tracer samples, fewer than the checkpoint's {samples}")));
         }
-        Ok(())
+        for extra in ["tracers/peak", "tracers/volume"] {
+            if root.group(extra).is_ok() || root.dataset(extra).is_ok() {
+                root.delete(extra)?;
+            }
+        }
+        if stored == samples {
+            return Ok(());
+        }
+        let prefix = |path: &str, rows: u64| -> Result<Vec<f64>, hdf5_pure::Error> {
+            if rows == 0 { Ok(Vec::new()) } else { root.dataset(path)?.read_f64_rows(0, rows) }
+        };
+        let times = prefix("tracers/stream/time", samples)?;
+        let mut kept = Vec::new();
+        for (q, _) in HISTORY {
+            kept.push((q, prefix(&format!("tracers/stream/{q}"), samples * n as u64)?));
+        }
+        root.delete("tracers/stream")?;
+        root.create_group("tracers/stream")?;
+        create_streams(root, n, &times, &|q| kept.iter().find(|k| k.0 == q).map(|k| k.1.clone()).unwrap_or_default())
     })
 }
 

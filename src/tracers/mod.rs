@@ -21,6 +21,7 @@ use rayon::prelude::*;
 
 /// The tracer set, structure of arrays; index = tracer id.
 #[derive(Clone, Debug)]
+#[derive(serde::Serialize, serde::Deserialize)]
 pub struct Tracers {
     pub motion: Motion,
     /// Position (m).
