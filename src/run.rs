@@ -464,8 +464,10 @@ pub fn run_checkpointed(scene: &Scene, scene_path: &Path, scene_text: &str, opts
     let mut signal = None;
     if let Err((reason, sig, sound)) = outcome {
         let mut reason = reason;
+        let written_here = lp.written_checkpoint.is_some() && lp.last_checkpoint.is_some_and(|c| c.0 == solver.state.cycle);
         if sound && lp.checkpoint_path.is_some() {
-            match lp.checkpoint(&solver, compute_seconds) {
+            let result = if written_here { Ok(()) } else { lp.checkpoint(&solver, compute_seconds) };
+            match result {
                 Ok(()) => reason.push_str(&format!("; checkpoint at cycle {} in {}", solver.state.cycle, lp.checkpoint_path.as_ref().expect("path").display())),
                 Err(e) => reason.push_str(&format!("; and no checkpoint could be written: {e}")),
             }
