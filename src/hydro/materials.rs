@@ -123,6 +123,19 @@ impl MaterialState {
         self.names.len()
     }
 
+    /// Bytes held by the per-material fields, fluxes, interface planes and scratch.
+    pub fn memory_bytes(&self) -> usize {
+        let f = |v: &[Vec<f64>]| v.iter().map(|a| a.capacity() * 8).sum::<usize>();
+        let per_material = [&self.vf0, &self.rho0, &self.e0, &self.vf1, &self.rho1, &self.e1, &self.p, &self.c, &self.t]
+            .iter()
+            .chain([&self.vflux[0], &self.vflux[1], &self.mflux, &self.eflux].iter())
+            .chain([&self.alpha0, &self.alpha1, &self.epsv0, &self.epsv1].iter())
+            .map(|v| f(v))
+            .sum::<usize>();
+        let planes = self.planes.iter().map(|p| p.capacity() * std::mem::size_of::<super::interface::HalfPlane>()).sum::<usize>();
+        per_material + planes + f(&self.tmp) + self.mixed.capacity() + self.stress.as_ref().map_or(0, |s| s.memory_bytes())
+    }
+
     /// Makes material `m` porous with the ε–α model; α starts at α0, ε_v at 0.
     pub fn set_porous(&mut self, g: &Grid, m: usize, model: EpsAlpha) {
         self.alpha0[m] = vec![model.alpha0; g.len()];

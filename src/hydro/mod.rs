@@ -304,6 +304,13 @@ impl Solver {
         Self { state, ws, eos, materials, bc, params, tracers: None, stages, eos_seconds: 0.0, eos_fresh: false, cycle_seconds: 0.0 }
     }
 
+    /// Bytes held by the solver's fields, workspace, per-material state and tracers
+    /// (the tables, shared and small, not counted).
+    pub fn memory_bytes(&self) -> usize {
+        let cells = (12 + Workspace::ARRAYS) * 8 * self.state.grid.len();
+        cells + self.materials.as_ref().map_or(0, |m| m.memory_bytes()) + self.tracers.as_ref().map_or(0, |t| t.memory_bytes())
+    }
+
     /// Adds tracers (they need the per-material state); the `tracers` stage joins
     /// the cycle after `reset_field`.
     pub fn set_tracers(&mut self, tracers: crate::tracers::Tracers) {

@@ -398,8 +398,8 @@ pub fn describe(scene: &Scene, file: &str) -> String {
     let times = crate::run::output_times(scene);
     let _ =
         writeln!(o, "output     {} snapshots (t = 0 … {:.4e} s), diagnostics every {} cycle(s)", times.len(), scene.time.end, scene.output.diagnostics_every);
-    let bpc = solver.state.bytes_per_cell();
-    let _ = writeln!(o, "memory     ≈ {:.1} MB of state ({:.0} bytes per cell)", bpc * g.cells() as f64 / 1e6, bpc);
+    let bytes = solver.memory_bytes() as f64;
+    let _ = writeln!(o, "memory     ≈ {:.1} MB of state and scratch ({:.0} bytes per cell)", bytes / 1e6, bytes / g.cells() as f64);
     let names: Vec<&str> = solver.stages().iter().map(|s| s.name()).collect();
     let _ = writeln!(o, "stages     {}", names.join(" → "));
     if let Some(m) = &scene.mesoscale {

@@ -133,6 +133,16 @@ impl Tracers {
     /// Stage `tracers`: moves every tracer over the step just taken (`flow`), then
     /// reads its material's state at the new position and updates the peaks at
     /// model time `time`.
+    /// Bytes held by the tracer arrays.
+    pub fn memory_bytes(&self) -> usize {
+        let f64s = [&self.x, &self.y, &self.x0, &self.y0, &self.mass, &self.volume0, &self.volume, &self.pressure, &self.temperature, &self.porosity]
+            .iter()
+            .chain([&self.peak_pressure, &self.peak_pressure_time, &self.peak_temperature, &self.peak_temperature_time].iter())
+            .map(|a| a.capacity() * 8)
+            .sum::<usize>();
+        f64s + self.material.capacity() * 2 + self.plate.capacity()
+    }
+
     pub fn advance(&mut self, g: &Grid, flow: &Flow, mats: &MaterialState, time: f64) {
         self.move_with(g, flow, mats);
         self.observe(g, mats, time, own_state);
