@@ -196,8 +196,9 @@ impl MaterialState {
 
     /// Tension cut-off by void insertion; returns how many cells failed.
     pub fn insert_void(&mut self, g: &Grid) -> u64 {
+        use rayon::prelude::*;
         let mut events = 0;
-        let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
+        let with_t = self.needs_temperature();
         for m in 0..self.count() {
             let fixed = self.min_pressure[m];
             let stress = self.stress.as_ref();
@@ -207,37 +208,31 @@ impl MaterialState {
             // A stated limit, else the strength model's tension cut-off at the cell's damage.
             let pmin_at = |k: usize| fixed.or_else(|| stress.and_then(|s| s.min_pressure(m, k))).unwrap_or(f64::NEG_INFINITY);
             let (vf, rho, e, p, eos) = (&self.vf0[m], &self.rho0[m], &self.e0[m], &self.p[m], &self.eos[m]);
-            let failing = (0..g.ny as isize).flat_map(|j| (0..g.nx as isize).map(move |i| (i, j))).filter(|&(i, j)| {
-                let k = g.c(i, j);
-                vf[k] > F_EPS && p[k] < pmin_at(k)
-            });
-            let cells: Vec<usize> = failing.map(|(i, j)| g.c(i, j)).collect();
-            if cells.is_empty() {
-                continue;
-            }
-            events += cells.len() as u64;
-            let [t0, t1, t2, _, _] = &mut self.tmp;
-            t0.copy_from_slice(vf);
-            t1.copy_from_slice(rho);
-            t2.copy_from_slice(p);
-            let _ = all;
             let (ea, alpha) = (self.porosity[m].as_ref(), &self.alpha0[m]);
-            for &k in &cells {
-                let pmin = pmin_at(k);
-                let rho_new = relax_to_pressure(eos, ea, alpha.get(k).copied().unwrap_or(1.0), rho[k], e[k], pmin);
-                t0[k] = vf[k] * rho[k] / rho_new;
-                t1[k] = rho_new;
-                t2[k] = pmin;
-            }
-            if self.stress.is_some() || self.temperature_for_tracers {
-                let alpha_of = |k: usize| alpha.get(k).copied().unwrap_or(1.0);
-                for &k in &cells {
-                    self.t[m][k] = eos.temperature(alpha_of(k) * t1[k], e[k]);
+            // Rows in parallel, collected in row order: the same list for any thread count.
+            let failed: Vec<(usize, [f64; 4])> = (0..g.ny as isize)
+                .into_par_iter()
+                .flat_map_iter(|j| (0..g.nx as isize).map(move |i| g.c(i, j)))
+                .filter_map(|k| {
+                    let pmin = pmin_at(k);
+                    if vf[k] <= F_EPS || p[k] >= pmin {
+                        return None;
+                    }
+                    let a = alpha.get(k).copied().unwrap_or(1.0);
+                    let rho_new = relax_to_pressure(eos, ea, a, rho[k], e[k], pmin);
+                    let t = if with_t { eos.temperature(a * rho_new, e[k]) } else { 0.0 };
+                    Some((k, [vf[k] * rho[k] / rho_new, rho_new, pmin, t]))
+                })
+                .collect();
+            events += failed.len() as u64;
+            for (k, [f, r, pmin, t]) in failed {
+                self.vf0[m][k] = f;
+                self.rho0[m][k] = r;
+                self.p[m][k] = pmin;
+                if with_t {
+                    self.t[m][k] = t;
                 }
             }
-            std::mem::swap(&mut self.vf0[m], t0);
-            std::mem::swap(&mut self.rho0[m], t1);
-            std::mem::swap(&mut self.p[m], t2);
         }
         self.void_insertions += events;
         events
