@@ -36,6 +36,20 @@ pub trait EquationOfState {
         let (p, c) = self.pressure_sound(rho, e);
         (p, c, self.temperature(rho, e))
     }
+    /// As [`Self::pressure_sound_temperature`], a tabular model starting its search
+    /// from the table cell of the previous lookup in `hint` (same results bit for bit;
+    /// neighbouring cells of a row mostly share a table cell). Analytic models ignore it.
+    #[inline(always)]
+    fn pressure_sound_temperature_hinted(&self, rho: f64, e: f64, hint: &mut table::TableHint) -> (f64, f64, f64) {
+        let _ = hint;
+        self.pressure_sound_temperature(rho, e)
+    }
+    /// As [`Self::pressure_sound`], with a search hint (see above).
+    #[inline(always)]
+    fn pressure_sound_hinted(&self, rho: f64, e: f64, hint: &mut table::TableHint) -> (f64, f64) {
+        let _ = hint;
+        self.pressure_sound(rho, e)
+    }
     /// Specific internal energy (J/kg) that gives pressure `p` at density `rho`.
     fn energy_from_pressure(&self, rho: f64, p: f64) -> f64;
     /// Reference (zero-pressure, or user-stated) density (kg/m³).

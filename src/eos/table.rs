@@ -1038,6 +1038,16 @@ impl EquationOfState for TableEos {
         let s = TableEos::state(self, rho, e);
         (s.p, s.c, s.t)
     }
+    #[inline]
+    fn pressure_sound_temperature_hinted(&self, rho: f64, e: f64, hint: &mut TableHint) -> (f64, f64, f64) {
+        let s = self.state_with_hint(rho, e, hint);
+        (s.p, s.c, s.t)
+    }
+    #[inline]
+    fn pressure_sound_hinted(&self, rho: f64, e: f64, hint: &mut TableHint) -> (f64, f64) {
+        let s = self.state_with_hint(rho, e, hint);
+        (s.p, s.c)
+    }
     /// Inverts P along the isochore (bracketing over T, highest-T crossing), then
     /// returns the bilinear E there. Clamps counted (see the module documentation).
     fn energy_from_pressure(&self, rho: f64, p: f64) -> f64 {

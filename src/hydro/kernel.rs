@@ -44,21 +44,35 @@ pub fn par_fill2(g: &Grid, a: &mut [f64], b: &mut [f64], ir: Span, jr: Span, f: 
     });
 }
 
-/// `(a[idx], b[idx], c[idx]) = f(idx, i, j)` over `ir × jr`.
-pub fn par_fill3(g: &Grid, a: &mut [f64], b: &mut [f64], c: &mut [f64], ir: Span, jr: Span, f: impl Fn(usize, isize, isize) -> (f64, f64, f64) + Sync) {
+/// `outs[n][idx] = f(idx, hint)[n]` over `ir × jr`, with a per-row search hint handed to `f`
+/// (each row starts from the default hint, so results do not depend on threads).
+pub fn par_fill_hinted<const N: usize>(
+    g: &Grid,
+    outs: [&mut [f64]; N],
+    ir: Span,
+    jr: Span,
+    f: impl Fn(usize, &mut crate::eos::table::TableHint) -> [f64; N] + Sync + Send,
+) {
     let s = g.stride();
-    a.par_chunks_mut(s).zip(b.par_chunks_mut(s)).zip(c.par_chunks_mut(s)).enumerate().for_each(|(r, ((ra, rb), rc))| {
+    let rows = g.rows();
+    let mut iters = outs.map(|a| a.chunks_mut(s));
+    let mut table: Vec<[&mut [f64]; N]> = Vec::with_capacity(rows);
+    for _ in 0..rows {
+        table.push(std::array::from_fn(|n| iters[n].next().expect("padded rows")));
+    }
+    table.into_par_iter().enumerate().for_each(|(r, row)| {
         let j = Grid::row_of(r);
         if j < jr.0 || j > jr.1 {
             return;
         }
         let base = r * s;
+        let mut hint = crate::eos::table::TableHint::default();
         for i in ir.0..=ir.1 {
             let k = (i + G) as usize;
-            let (x, y, z) = f(base + k, i, j);
-            ra[k] = x;
-            rb[k] = y;
-            rc[k] = z;
+            let v = f(base + k, &mut hint);
+            for n in 0..N {
+                row[n][k] = v[n];
+            }
         }
     });
 }

@@ -18,7 +18,8 @@
 //! volume it gives up becomes void (SALEc `calculate_state_correct`). This is how
 //! spall and free surfaces open space in the grid.
 
-use super::kernel::{par_fill_n, par_fill2, par_fill3};
+use super::kernel::{par_fill_hinted, par_fill_n, par_fill2};
+use crate::eos::table::TableHint;
 use crate::eos::{Eos, EquationOfState};
 use crate::grid::Grid;
 use crate::porosity::EpsAlpha;
@@ -176,12 +177,12 @@ impl MaterialState {
             let (vf, rho, e, eos, alpha) = (&self.vf0[m], &self.rho0[m], &self.e0[m], &self.eos[m], &self.alpha0[m]);
             let ea = self.porosity[m].as_ref();
             if with_t {
-                crate::with_eos!(eos, model => par_fill3(g, &mut self.p[m], &mut self.c[m], &mut self.t[m], all.0, all.1, |k, _, _| {
-                    if vf[k] > F_EPS { porous_state_t(model, ea, rho[k], e[k], alpha.get(k).copied().unwrap_or(1.0)) } else { (0.0, 0.0, 0.0) }
+                crate::with_eos!(eos, model => par_fill_hinted(g, [&mut self.p[m], &mut self.c[m], &mut self.t[m]], all.0, all.1, |k, hint| {
+                    if vf[k] > F_EPS { porous_state_t(model, ea, rho[k], e[k], alpha.get(k).copied().unwrap_or(1.0), hint).into() } else { [0.0; 3] }
                 }));
             } else {
-                crate::with_eos!(eos, model => par_fill2(g, &mut self.p[m], &mut self.c[m], all.0, all.1, |k, _, _| {
-                    if vf[k] > F_EPS { porous_state(model, ea, rho[k], e[k], alpha.get(k).copied().unwrap_or(1.0)) } else { (0.0, 0.0) }
+                crate::with_eos!(eos, model => par_fill_hinted(g, [&mut self.p[m], &mut self.c[m]], all.0, all.1, |k, hint| {
+                    if vf[k] > F_EPS { porous_state_hinted(model, ea, rho[k], e[k], alpha.get(k).copied().unwrap_or(1.0), hint).into() } else { [0.0; 2] }
                 }));
             }
         }
@@ -276,8 +277,8 @@ impl MaterialState {
         for m in 0..self.count() {
             let (vf, rho, e, eos, alpha) = (&self.vf1[m], &self.rho1[m], &self.e1[m], &self.eos[m], &self.alpha0[m]);
             let ea = self.porosity[m].as_ref();
-            crate::with_eos!(eos, model => par_fill2(g, &mut self.p[m], &mut self.c[m], all.0, all.1, |k, _, _| {
-                if vf[k] > F_EPS { porous_state(model, ea, rho[k], e[k], alpha.get(k).copied().unwrap_or(1.0)) } else { (0.0, 0.0) }
+            crate::with_eos!(eos, model => par_fill_hinted(g, [&mut self.p[m], &mut self.c[m]], all.0, all.1, |k, hint| {
+                if vf[k] > F_EPS { porous_state_hinted(model, ea, rho[k], e[k], alpha.get(k).copied().unwrap_or(1.0), hint).into() } else { [0.0; 2] }
             }));
         }
     }
@@ -407,12 +408,24 @@ pub fn porous_state<E: EquationOfState>(eos: &E, ea: Option<&EpsAlpha>, rho: f64
 /// As [`porous_state`], with the temperature (K) of the solid at ρ_s = αρ from the
 /// same lookup (PHYSICS.md §3.5).
 #[inline(always)]
-pub fn porous_state_t<E: EquationOfState>(eos: &E, ea: Option<&EpsAlpha>, rho: f64, e: f64, alpha: f64) -> (f64, f64, f64) {
+pub fn porous_state_t<E: EquationOfState>(eos: &E, ea: Option<&EpsAlpha>, rho: f64, e: f64, alpha: f64, hint: &mut TableHint) -> (f64, f64, f64) {
     match ea {
-        None => eos.pressure_sound_temperature(rho, e),
+        None => eos.pressure_sound_temperature_hinted(rho, e, hint),
         Some(model) => {
-            let (ps, cs, t) = eos.pressure_sound_temperature(alpha * rho, e);
+            let (ps, cs, t) = eos.pressure_sound_temperature_hinted(alpha * rho, e, hint);
             (ps / alpha, cs * model.sound_factor(alpha), t)
+        }
+    }
+}
+
+/// [`porous_state`] with a table search hint (same results).
+#[inline(always)]
+fn porous_state_hinted<E: EquationOfState>(eos: &E, ea: Option<&EpsAlpha>, rho: f64, e: f64, alpha: f64, hint: &mut TableHint) -> (f64, f64) {
+    match ea {
+        None => eos.pressure_sound_hinted(rho, e, hint),
+        Some(model) => {
+            let (ps, cs) = eos.pressure_sound_hinted(alpha * rho, e, hint);
+            (ps / alpha, cs * model.sound_factor(alpha))
         }
     }
 }
