@@ -18,7 +18,7 @@
 //! volume it gives up becomes void (SALEc `calculate_state_correct`). This is how
 //! spall and free surfaces open space in the grid.
 
-use super::kernel::{par_fill_n, par_fill2};
+use super::kernel::{par_fill_n, par_fill2, par_fill3};
 use crate::eos::{Eos, EquationOfState};
 use crate::grid::Grid;
 use crate::porosity::EpsAlpha;
@@ -44,6 +44,11 @@ pub struct MaterialState {
     /// Per-material pressure (Pa) and sound speed (m/s).
     pub p: Vec<Vec<f64>>,
     pub c: Vec<Vec<f64>>,
+    /// Per-material temperature (K) of level `0`, from the same EOS lookup as `p` and
+    /// `c`; kept only when something reads it (strength, tracers), else left at zero.
+    pub t: Vec<Vec<f64>>,
+    /// Tracers read `t` (set by the solver when tracers are attached).
+    pub temperature_for_tracers: bool,
     /// Scratch of cell shape (per call).
     pub tmp: [Vec<f64>; 5],
     /// Tension events (void insertions) so far.
@@ -94,6 +99,8 @@ impl MaterialState {
             e1: z(),
             p: z(),
             c: z(),
+            t: z(),
+            temperature_for_tracers: false,
             tmp: [vec![0.0; g.len()], vec![0.0; g.len()], vec![0.0; g.len()], vec![0.0; g.len()], vec![0.0; g.len()]],
             void_insertions: 0,
             planes: (0..=m).map(|_| vec![super::interface::HalfPlane { nx: 0.0, ny: 0.0, d: 0.0 }; g.len()]).collect(),
@@ -151,15 +158,27 @@ impl MaterialState {
     /// Σ f_m P_m and sound speed max_m c_m (over present materials).
     pub fn eos(&mut self, g: &Grid, p_cell: &mut [f64], c_cell: &mut [f64]) {
         let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
+        let with_t = self.needs_temperature();
         for m in 0..self.count() {
             let (vf, rho, e, eos, alpha) = (&self.vf0[m], &self.rho0[m], &self.e0[m], &self.eos[m], &self.alpha0[m]);
             let ea = self.porosity[m].as_ref();
-            crate::with_eos!(eos, model => par_fill2(g, &mut self.p[m], &mut self.c[m], all.0, all.1, |k, _, _| {
-                if vf[k] > F_EPS { porous_state(model, ea, rho[k], e[k], alpha.get(k).copied().unwrap_or(1.0)) } else { (0.0, 0.0) }
-            }));
+            if with_t {
+                crate::with_eos!(eos, model => par_fill3(g, &mut self.p[m], &mut self.c[m], &mut self.t[m], all.0, all.1, |k, _, _| {
+                    if vf[k] > F_EPS { porous_state_t(model, ea, rho[k], e[k], alpha.get(k).copied().unwrap_or(1.0)) } else { (0.0, 0.0, 0.0) }
+                }));
+            } else {
+                crate::with_eos!(eos, model => par_fill2(g, &mut self.p[m], &mut self.c[m], all.0, all.1, |k, _, _| {
+                    if vf[k] > F_EPS { porous_state(model, ea, rho[k], e[k], alpha.get(k).copied().unwrap_or(1.0)) } else { (0.0, 0.0) }
+                }));
+            }
         }
-        let (vf, p, c) = (&self.vf0, &self.p, &self.c);
-        par_fill2(g, p_cell, c_cell, all.0, all.1, |k, _, _| partial_pressure(vf, p, c, k));
+        let (vf, rho, p, c) = (&self.vf0, &self.rho0, &self.p, &self.c);
+        par_fill2(g, p_cell, c_cell, all.0, all.1, |k, _, _| partial_pressure(vf, rho, p, c, k));
+    }
+
+    /// Whether level-0 temperatures are kept (strength softening or tracers read them).
+    pub fn needs_temperature(&self) -> bool {
+        self.stress.is_some() || self.temperature_for_tracers
     }
 
     /// Tension cut-off by void insertion; returns how many cells failed.
@@ -197,6 +216,12 @@ impl MaterialState {
                 t1[k] = rho_new;
                 t2[k] = pmin;
             }
+            if self.stress.is_some() || self.temperature_for_tracers {
+                let alpha_of = |k: usize| alpha.get(k).copied().unwrap_or(1.0);
+                for &k in &cells {
+                    self.t[m][k] = eos.temperature(alpha_of(k) * t1[k], e[k]);
+                }
+            }
             std::mem::swap(&mut self.vf0[m], t0);
             std::mem::swap(&mut self.rho0[m], t1);
             std::mem::swap(&mut self.p[m], t2);
@@ -207,8 +232,8 @@ impl MaterialState {
 
     /// Recomputes the cell's partial pressure and sound speed from per-material values.
     pub fn cell_pressure(&self, g: &Grid, level1: bool, p_cell: &mut [f64], c_cell: &mut [f64]) {
-        let vf = if level1 { &self.vf1 } else { &self.vf0 };
-        par_fill2(g, p_cell, c_cell, (0, g.nx as isize - 1), (0, g.ny as isize - 1), |k, _, _| partial_pressure(vf, &self.p, &self.c, k));
+        let (vf, rho) = if level1 { (&self.vf1, &self.rho1) } else { (&self.vf0, &self.rho0) };
+        par_fill2(g, p_cell, c_cell, (0, g.nx as isize - 1), (0, g.ny as isize - 1), |k, _, _| partial_pressure(vf, rho, &self.p, &self.c, k));
     }
 
     /// Mixed-cell Lagrangian update (module docs): from level `0` and the cell volume
@@ -371,16 +396,45 @@ pub fn porous_state<E: EquationOfState>(eos: &E, ea: Option<&EpsAlpha>, rho: f64
     }
 }
 
-/// Σ f_m P_m and max c_m over the materials present in cell `k`.
-#[inline]
-fn partial_pressure(vf: &[Vec<f64>], p: &[Vec<f64>], c: &[Vec<f64>], k: usize) -> (f64, f64) {
-    let (mut pc, mut cc) = (0.0, 0.0f64);
-    for m in 0..vf.len() {
-        if vf[m][k] > F_EPS {
-            pc += vf[m][k] * p[m][k];
-            cc = cc.max(c[m][k]);
+/// As [`porous_state`], with the temperature (K) of the solid at ρ_s = αρ from the
+/// same lookup (PHYSICS.md §3.5).
+#[inline(always)]
+pub fn porous_state_t<E: EquationOfState>(eos: &E, ea: Option<&EpsAlpha>, rho: f64, e: f64, alpha: f64) -> (f64, f64, f64) {
+    match ea {
+        None => eos.pressure_sound_temperature(rho, e),
+        Some(model) => {
+            let (ps, cs, t) = eos.pressure_sound_temperature(alpha * rho, e);
+            (ps / alpha, cs * model.sound_factor(alpha), t)
         }
     }
+}
+
+/// The cell's partial pressure Σ f_m P_m and its sound speed. With one material
+/// present that material's c; in a mixed cell the sound speed of the equal-strain
+/// closure (`mixed_pdv`), whose stiffness is the Voigt mean: c² = Σ f_m ρ_m c_m² /
+/// Σ f_m ρ_m. Not max_m c_m: a sliver of 1e-11 of a chondrule squeezed with the
+/// porous matrix it sits in reaches TPa and c ≈ 20 km/s, and the maximum let it set
+/// the time step of the whole grid (a third of the matrix's) although it carries no
+/// signal across the cell.
+#[inline]
+fn partial_pressure(vf: &[Vec<f64>], rho: &[Vec<f64>], p: &[Vec<f64>], c: &[Vec<f64>], k: usize) -> (f64, f64) {
+    let (mut pc, mut stiffness, mut mass, mut present, mut only) = (0.0, 0.0, 0.0, 0, 0);
+    for m in 0..vf.len() {
+        let f = vf[m][k];
+        if f > F_EPS {
+            pc += f * p[m][k];
+            stiffness += f * rho[m][k] * c[m][k] * c[m][k];
+            mass += f * rho[m][k];
+            present += 1;
+            only = m;
+        }
+    }
+    let cc = match present {
+        0 => 0.0,
+        1 => c[only][k],
+        _ if mass > 0.0 => (stiffness / mass).sqrt(),
+        _ => c.iter().map(|cm| cm[k]).fold(0.0, f64::max),
+    };
     (pc, cc)
 }
 
