@@ -167,3 +167,61 @@ fn bad_ranges_and_sizes_are_errors() {
     let e = linear_chart().save_png(Path::new("/nonexistent-dir/c.png")).unwrap_err();
     assert!(e.contains("cannot write"), "{e}");
 }
+
+fn mesoshock(args: &[&str]) -> (i32, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_mesoshock")).args(args).output().unwrap();
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into())
+}
+
+#[test]
+fn meteorite_plot_puts_runs_and_groups_where_the_axes_say() {
+    use mesoshock::analysis::results_table::ResultsTable;
+    use mesoshock::plot::{PALETTE, meteorites};
+    let csv = "matrix_material,v_i,A_mf,phi_bf,phi_bf_sd\ndunite,1000,0.5,0.2,0.01\ndunite,1500,0.45,0.1,\nserpentine,1000,0.12,0.3,0.02\n";
+    let table = ResultsTable::from_csv(csv, "r.csv").unwrap();
+    let pts = meteorites::points(&table).unwrap();
+    assert_eq!(pts.len(), 3);
+    assert_eq!((pts[0].matrix, pts[0].porosity, pts[0].porosity_sd), (50.0, 20.0, Some(1.0)));
+    assert_eq!(pts[1].porosity_sd, None);
+    let chart = meteorites::chart(&pts);
+    let f = chart.frame().unwrap();
+    let img = chart.render().unwrap();
+    // Velocities sorted: 1000 m/s takes the first palette colour, 1500 the second.
+    let (x, y) = f.to_pixel(50.0, 20.0);
+    assert_eq!(img.get(x as usize, y as usize), PALETTE[0]);
+    let (x, y) = f.to_pixel(45.0, 10.0);
+    assert_eq!(img.get(x as usize, y as usize), PALETTE[1]);
+    // Inside the carbonaceous range, away from points and labels: the shade, not white.
+    let (x, y) = f.to_pixel(62.0, 6.0);
+    let shade = img.get(x as usize, y as usize);
+    assert!(shade != [255, 255, 255] && shade[2] > shade[0], "{shade:?}");
+    // Outside both ranges: background or grid only.
+    let (x, y) = f.to_pixel(85.0, 33.0);
+    assert!(img.get(x as usize, y as usize)[0] >= 230);
+
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("r.csv");
+    std::fs::write(&input, csv).unwrap();
+    let out = dir.path().join("m.png");
+    let (code, err) = mesoshock(&["plot", "meteorites", input.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let (w, h, _) = decode(&out);
+    assert_eq!((w, h), (720, 540));
+    let (code, err) = mesoshock(&["plot", "meteorites", input.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("exists"), "{err}");
+
+    let bad = dir.path().join("bad.csv");
+    std::fs::write(&bad, "v_i,A_mf,phi_bf\n1000,0.5,0.2\n1000,0.5,porous\n").unwrap();
+    let (code, err) = mesoshock(&["plot", "meteorites", bad.to_str().unwrap(), "-o", dir.path().join("b.png").to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("bad.csv") && err.contains("line 3") && err.contains("phi_bf") && err.contains("porous"), "{err}");
+    std::fs::write(&bad, "v_i,A_mf\n1000,0.5\n").unwrap();
+    let (code, err) = mesoshock(&["plot", "meteorites", bad.to_str().unwrap(), "-o", dir.path().join("b.png").to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("missing column") && err.contains("phi_bf"), "{err}");
+    std::fs::write(&bad, "v_i,A_mf,phi_bf\n1000,50,0.2\n").unwrap();
+    let (code, err) = mesoshock(&["plot", "meteorites", bad.to_str().unwrap(), "-o", dir.path().join("b.png").to_str().unwrap()]);
+    assert_eq!(code, 2);
+    assert!(err.contains("line 2") && err.contains("A_mf") && err.contains("fraction"), "{err}");
+}
