@@ -135,3 +135,30 @@ fn cli_filters_plates_writes_a_plot_and_reports_errors() {
     assert_eq!(code, 2);
     assert!(err.contains("missing.h5"), "{err}");
 }
+
+/// The shipped scene at 1 cell per mean radius (a few seconds): every sample tracer
+/// is released before the end, and durations shorten with distance from the impact
+/// plane, where the release from the flyer's rear catches up with the shock.
+#[test]
+fn shipped_scene_runs_and_durations_shorten_with_depth() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("sd.h5");
+    let scene = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/shock_duration.toml");
+    let (code, _, err) = mesoshock(&["run", scene.to_str().unwrap(), "--set", "resolution.cppr=1", "--quiet", "-o", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let h = read_histories(&out).unwrap();
+    let sample = h.plate_names.iter().position(|p| p == "sample").unwrap() as i64;
+    let keep = |i: usize| h.plate[i] == sample;
+    let (list, never, unreleased) = shocks(&h, 0.5, Some(&keep));
+    assert!(list.len() > 20 && never == 0 && unreleased == 0, "{} with durations, {never} never compressed, {unreleased} unreleased", list.len());
+    let x0 = hdf5_pure::File::open(&out).unwrap().dataset("tracers/x0").unwrap().read_f64().unwrap();
+    let (lo, hi) = list.iter().map(|s| x0[s.tracer]).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)));
+    let mid = 0.5 * (lo + hi);
+    let mean = |near: bool| {
+        let d: Vec<f64> = list.iter().filter(|s| (x0[s.tracer] < mid) == near).map(|s| s.duration()).collect();
+        d.iter().sum::<f64>() / d.len() as f64
+    };
+    let (near, far) = (mean(true), mean(false));
+    eprintln!("sample tracers: {}; mean duration near the impact plane {near:.3e} s, far {far:.3e} s", list.len());
+    assert!(near > far, "near {near} s, far {far} s");
+}
