@@ -3,5 +3,6 @@
 pub mod hdf5;
 pub mod png;
 pub mod progress;
+pub mod read;
 pub mod tracers;
 pub mod xdmf;

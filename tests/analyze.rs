@@ -1,0 +1,223 @@
+//! `mesoshock analyze` on a synthetic run file whose tracer values are chosen by
+//! hand: the selection (sample plate, displacement threshold with the periodic y
+//! image), the volume weights, the population 1σ, the NaN rule, the shock time
+//! and the release rule are checked against numbers computed here by hand.
+
+use hdf5_pure::{AttrValue, FileBuilder};
+use std::path::Path;
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_mesoshock");
+const MM: f64 = 1e-3;
+const NAN: f64 = f64::NAN;
+
+/// Tracers: 0 flyer, 1–6 sample, 7 cover. Materials 0 matrix, 1 chondrule.
+const MATERIAL: [i64; 8] = [0, 0, 0, 0, 1, 1, 0, 0];
+const PLATE: [i64; 8] = [1, 3, 3, 3, 3, 3, 3, 2];
+const V0: [f64; 8] = [1.0, 1.0, 1.5, 1.0, 3.0, 1.0, 2.0, 1.0];
+const VF: [f64; 8] = [0.4, 0.5, 0.8, 1.0, 2.9, 0.95, 1.9, 0.6];
+const PEAK_P: [f64; 8] = [1e12, 5e9, 4e9, 1e8, 8e9, 1e10, 1e7, 1e12];
+const PEAK_P_TIME: [f64; 8] = [0.0, 1.5e-6, 1.2e-6, 2e-6, 1e-6, 0.5e-6, 2e-6, 0.0];
+const PEAK_T: [f64; 8] = [9e9, 1000.0, 1200.0, 320.0, 500.0, 600.0, 305.0, 9e9];
+/// x displacement (m) at samples 0, 1, 2.
+const DX: [[f64; 3]; 8] = [
+    [0.0, 5.0 * MM, 6.0 * MM],
+    [0.0, 2.0 * MM, 3.0 * MM],
+    [0.0, 0.5 * MM, 2.0 * MM],
+    [0.0, 0.0, 0.5 * MM],
+    [0.0, 1.5 * MM, 2.5 * MM],
+    [0.0, 1.2 * MM, 2.0 * MM],
+    [0.0, 0.0, 0.0],
+    [0.0, 4.0 * MM, 5.0 * MM],
+];
+const Y0: [f64; 8] = [1.0 * MM, 1.5 * MM, 2.5 * MM, 0.5 * MM, 2.0 * MM, 3.0 * MM, 0.1 * MM, 1.0 * MM];
+/// Tracer 6 crosses the periodic side y = 4 mm: raw Δy 3.7 mm, nearest image −0.3 mm.
+const Y_END_6: f64 = 3.8 * MM;
+const PRESSURE_1: [f64; 8] = [1e12, 2e9, 1e5, 1e5, 3e9, 5e8, 1e5, 1e12];
+const POROSITY_0: [f64; 8] = [0.7, 0.7, 0.7, 0.7, 0.0, 0.0, 0.6, 0.7];
+const POROSITY_2: [f64; 8] = [0.1, 0.2, 0.3, 0.65, 0.0, 0.0, 0.6, 0.1];
+const TEMPERATURE_2: [f64; 8] = [9e9, 900.0, NAN, 310.0, 400.0, 450.0, 300.0, 9e9];
+
+fn f64_ds(g: &mut hdf5_pure::GroupBuilder, name: &str, v: &[f64], shape: &[u64]) {
+    g.create_dataset(name).with_f64_data(v).with_shape(shape);
+}
+
+/// Writes the synthetic run file: 10 × 4 cells of 1 mm, 3 history samples.
+fn write_synthetic(path: &Path) {
+    let n = MATERIAL.len();
+    let mut b = FileBuilder::new();
+    let scene = std::fs::read_to_string("configs/reference.toml").unwrap();
+    b.set_attr("config", AttrValue::String(scene));
+    b.set_attr("scene_path", AttrValue::String("configs/reference.toml".into()));
+    b.set_attr("command_line", AttrValue::String("mesoshock run configs/reference.toml --set impact.velocity=1500 --set=resolution.cppr=2.5 -o x.h5".into()));
+    b.set_attr("complete", AttrValue::I64(1));
+    b.set_attr("cycles", AttrValue::I64(123));
+    b.set_attr("wall_seconds", AttrValue::F64(4.5));
+    b.set_attr("model_time", AttrValue::F64(2e-6));
+    b.set_attr("seed", AttrValue::U64(7));
+    let mut grid = b.create_group("grid");
+    let xn: Vec<f64> = (0..=10).map(|i| i as f64 * MM).collect();
+    let yn: Vec<f64> = (0..=4).map(|i| i as f64 * MM).collect();
+    let centres = |v: &[f64]| v.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect::<Vec<_>>();
+    for (name, v) in [("x_nodes", xn.clone()), ("y_nodes", yn.clone()), ("x_cells", centres(&xn)), ("y_cells", centres(&yn))] {
+        f64_ds(&mut grid, name, &v, &[v.len() as u64]);
+    }
+    b.add_group(grid.finish());
+    let fields = b.create_group("fields");
+    b.add_group(fields.finish());
+
+    let mut t = b.create_group("tracers");
+    t.set_attr("material_names", AttrValue::String("matrix,chondrule".into()));
+    t.set_attr("plate_names", AttrValue::String("none,flyer,cover,sample,buffer".into()));
+    t.create_dataset("material").with_i64_data(&MATERIAL).with_shape(&[n as u64]);
+    t.create_dataset("plate").with_i64_data(&PLATE).with_shape(&[n as u64]);
+    let x0: Vec<f64> = (0..n).map(|i| (1.0 + i as f64) * 0.5 * MM).collect();
+    let scale = |v: &[f64], s: f64| v.iter().map(|x| x * s).collect::<Vec<_>>();
+    for (name, v) in [("x0", x0.clone()), ("y0", Y0.to_vec()), ("volume0", scale(&V0, 1e-6)), ("volume", scale(&VF, 1e-6)), ("mass", vec![1.0; n])] {
+        f64_ds(&mut t, name, &v, &[n as u64]);
+    }
+    let mut peak = t.create_group("peak");
+    f64_ds(&mut peak, "pressure", &PEAK_P, &[n as u64]);
+    f64_ds(&mut peak, "time_of_peak_pressure", &PEAK_P_TIME, &[n as u64]);
+    f64_ds(&mut peak, "temperature", &PEAK_T, &[n as u64]);
+    t.add_group(peak.finish());
+    let mut h = t.create_group("history");
+    f64_ds(&mut h, "time", &[0.0, 1e-6, 2e-6], &[3]);
+    let rows = |f: &dyn Fn(usize, usize) -> f64| (0..3).flat_map(|k| (0..n).map(move |i| (k, i))).map(|(k, i)| f(k, i)).collect::<Vec<_>>();
+    let shape = [3, n as u64];
+    f64_ds(&mut h, "x", &rows(&|k, i| x0[i] + DX[i][k]), &shape);
+    f64_ds(&mut h, "y", &rows(&|k, i| if i == 6 && k == 2 { Y_END_6 } else { Y0[i] }), &shape);
+    f64_ds(&mut h, "pressure", &rows(&|k, i| if k == 1 { PRESSURE_1[i] } else { 1e5 }), &shape);
+    f64_ds(&mut h, "temperature", &rows(&|k, i| if k == 2 { TEMPERATURE_2[i] } else { 300.0 }), &shape);
+    f64_ds(&mut h, "porosity", &rows(&|k, i| [POROSITY_0[i], POROSITY_0[i], POROSITY_2[i]][k]), &shape);
+    t.add_group(h.finish());
+    b.add_group(t.finish());
+    b.write(path).unwrap();
+}
+
+/// Weighted mean and population σ over the listed tracers, written out longhand.
+fn mean_sd(x: &[f64], w: &[f64], idx: &[usize]) -> (f64, f64) {
+    let sw: f64 = idx.iter().map(|&i| w[i]).sum();
+    let m = idx.iter().map(|&i| w[i] * x[i]).sum::<f64>() / sw;
+    let var = idx.iter().map(|&i| w[i] * (x[i] - m) * (x[i] - m)).sum::<f64>() / sw;
+    (m, var.sqrt())
+}
+
+fn analyze(path: &Path, extra: &[&str]) -> serde_json::Value {
+    let out = Command::new(BIN).arg("analyze").arg(path).arg("--json").args(extra).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+fn close(got: &serde_json::Value, key: &str, want: f64) {
+    let g = got[key].as_f64().unwrap_or_else(|| panic!("{key}: {:?}", got[key]));
+    assert!((g - want).abs() <= 1e-12 * want.abs().max(1e-300), "{key}: {g} != {want}");
+}
+
+#[test]
+fn synthetic_file_gives_the_hand_computed_reduction() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("synthetic.h5");
+    write_synthetic(&path);
+    let r = analyze(&path, &[]);
+
+    // Shocked at the end (displacement > 1 mm): 1, 2, 4, 5; not 3 (0.5 mm), not 6
+    // (3.7 mm raw, 0.3 mm by the periodic image); 0 and 7 are outside the sample.
+    let (matrix, chondrules, shocked) = ([1, 2], [4, 5], [1, 2, 4, 5]);
+    assert_eq!(r["sample_tracers"], 6.0);
+    assert_eq!(r["shocked_tracers"], 4.0);
+    assert_eq!(r["matrix_material"], "dunite");
+    assert_eq!(r["v_i"], 1500.0);
+    assert_eq!(r["cppr"], 2.5);
+    assert_eq!(r["cells"], 40.0);
+    assert_eq!(r["seed"], 7.0);
+    assert_eq!(r["cycles"], 123.0);
+    assert_eq!(r["wall_seconds"], 4.5);
+    assert_eq!(r["min_displacement"], 1e-3);
+
+    // Initial values over all six sample tracers, weighted by V0.
+    close(&r, "A_mi", (1.0 + 1.5 + 1.0 + 2.0) / 9.5);
+    close(&r, "phi_mi", (0.7 * 1.0 + 0.7 * 1.5 + 0.7 * 1.0 + 0.6 * 2.0) / 5.5);
+    close(&r, "phi_bi", (0.7 * 1.0 + 0.7 * 1.5 + 0.7 * 1.0 + 0.6 * 2.0) / 9.5);
+
+    // Final values over the shocked tracers, weighted by VF.
+    close(&r, "A_mf", (0.5 + 0.8) / (0.5 + 0.8 + 2.9 + 0.95));
+    let (phi_mf, phi_mf_sd) = mean_sd(&POROSITY_2, &VF, &matrix);
+    close(&r, "phi_mf", phi_mf);
+    close(&r, "phi_mf_sd", phi_mf_sd);
+    close(&r, "phi_mf", (0.2 * 0.5 + 0.3 * 0.8) / 1.3);
+    close(&r, "phi_bf", (0.2 * 0.5 + 0.3 * 0.8) / (0.5 + 0.8 + 2.9 + 0.95));
+    // Tracer 2's final temperature is NaN: left out with its weight.
+    close(&r, "T_bf", (900.0 * 0.5 + 400.0 * 2.9 + 450.0 * 0.95) / (0.5 + 2.9 + 0.95));
+    close(&r, "T_mf", 900.0);
+    assert_eq!(r["T_mf_sd"], 0.0);
+    assert_eq!(r["nan_values"], 2.0);
+    let (t_cf, t_cf_sd) = mean_sd(&TEMPERATURE_2, &VF, &chondrules);
+    close(&r, "T_cf", t_cf);
+    close(&r, "T_cf_sd", t_cf_sd);
+    close(&r, "T_bp", mean_sd(&PEAK_T, &VF, &shocked).0);
+    for (key, q, idx) in
+        [("P_mp", &PEAK_P, &matrix), ("T_mp", &PEAK_T, &matrix), ("P_cp", &PEAK_P, &chondrules), ("T_cp", &PEAK_T, &chondrules)]
+    {
+        let (m, sd) = mean_sd(q, &VF, idx);
+        close(&r, key, m);
+        close(&r, &format!("{key}_sd"), sd);
+    }
+    // Population σ of two values: half their difference when the weights are equal
+    // — here, unequal weights: √(w1 w2)/(w1 + w2) |x1 − x2|.
+    close(&r, "P_cp_sd", (2.9f64 * 0.95).sqrt() / (2.9 + 0.95) * 2e9);
+
+    // Shock time: at sample 1, tracers 1, 4, 5 are shocked, 5/9.5 ≥ 0.5 of the
+    // sample's volume; tracer 5 peaked at 0.5 µs and is down to 5 % of its peak:
+    // released. P_sh over 1 and 4.
+    assert_eq!(r["shock_time"], 1e-6);
+    assert_eq!(r["shock_tracers"], 2.0);
+    let (p_sh, p_sh_sd) = mean_sd(&PRESSURE_1, &VF, &[1, 4]);
+    close(&r, "P_sh", p_sh);
+    close(&r, "P_sh_sd", p_sh_sd);
+}
+
+#[test]
+fn options_change_the_selection_and_bad_values_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("synthetic.h5");
+    write_synthetic(&path);
+    // A threshold of 0.4 mm takes tracer 3 (0.5 mm) and tracer 6 (0.3 mm) stays out.
+    let r = analyze(&path, &["--min-displacement", "4e-4"]);
+    assert_eq!(r["shocked_tracers"], 5.0);
+    close(&r, "A_mf", (0.5 + 0.8 + 1.0) / (0.5 + 0.8 + 1.0 + 2.9 + 0.95));
+    // Shock time by hand, and with no release (fraction ≤ 5 %): tracer 5 counts.
+    let r = analyze(&path, &["--shock-time", "0.9e-6", "--release-fraction", "0.04"]);
+    assert_eq!(r["shock_time"], 1e-6);
+    close(&r, "P_sh", mean_sd(&PRESSURE_1, &VF, &[1, 4, 5]).0);
+
+    // CSV: header and row agree with the JSON.
+    let out = Command::new(BIN).arg("analyze").arg(&path).arg("--csv").output().unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let row: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header.len(), row.len());
+    let at = |k: &str| row[header.iter().position(|h| *h == k).unwrap_or_else(|| panic!("no column {k}"))];
+    for key in ["matrix_material", "v_i", "A_mi", "phi_mi", "phi_bi", "A_mf", "phi_mf", "phi_mf_sd", "phi_bf", "P_sh", "T_bf", "T_bp", "P_mp", "P_mp_sd", "T_mf",
+        "T_mf_sd", "T_mp", "T_mp_sd", "P_cp", "P_cp_sd", "T_cf", "T_cf_sd", "T_cp", "T_cp_sd", "cppr", "cells", "wall_seconds", "seed"]
+    {
+        assert!(!at(key).is_empty(), "{key} empty");
+    }
+    let json = analyze(&path, &[]);
+    assert_eq!(at("P_sh").parse::<f64>().unwrap(), json["P_sh"].as_f64().unwrap());
+
+    for (args, needle) in [
+        (vec!["--shock-fraction", "1.5"], "--shock-fraction 1.5"),
+        (vec!["--min-displacement=-1"], "--min-displacement -1"),
+        (vec!["--shock-time", "1"], "after the last tracer sample"),
+    ] {
+        let out = Command::new(BIN).arg("analyze").arg(&path).args(&args).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        assert!(String::from_utf8_lossy(&out.stderr).contains(needle), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    }
+    let out = Command::new(BIN).args(["analyze", "no-such-file.h5"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no-such-file.h5"));
+}
