@@ -217,6 +217,14 @@ fn options_change_the_selection_and_bad_values_are_refused() {
         assert_eq!(out.status.code(), Some(2), "{args:?}");
         assert!(String::from_utf8_lossy(&out.stderr).contains(needle), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
     }
+    // Plots: the histograms, pressure profiles and porosity strips as PNG files.
+    let plots = dir.path().join("plots");
+    let out = Command::new(BIN).arg("analyze").arg(&path).arg("--plots").arg(&plots).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    for name in ["histograms.png", "pressure_profiles.png", "porosity_strips.png"] {
+        let png = std::fs::read(plots.join(name)).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{name}");
+    }
     let out = Command::new(BIN).args(["analyze", "no-such-file.h5"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no-such-file.h5"));

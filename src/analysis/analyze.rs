@@ -226,12 +226,12 @@ impl Reduction {
     }
 }
 
-/// A number for CSV and tables: integers plainly, others in the shortest exponent
-/// form that reads back to the same f64; NaN empty.
+/// A number for CSV and tables: the shortest text that reads back to the same f64,
+/// in exponent form below 1e-4 and from 1e15; NaN empty.
 pub fn number(v: f64) -> String {
     if v.is_nan() {
         String::new()
-    } else if v.fract() == 0.0 && v.abs() < 1e15 {
+    } else if v == 0.0 || (1e-4..1e15).contains(&v.abs()) {
         format!("{v}")
     } else {
         format!("{v:e}")
@@ -318,10 +318,10 @@ fn scene_facts(f: &RunFile) -> Result<SceneFacts, String> {
 }
 
 /// Tracer indices of the sample, split by component.
-struct Selection {
-    sample: Vec<usize>,
-    matrix: usize,
-    chondrule: usize,
+pub(crate) struct Selection {
+    pub sample: Vec<usize>,
+    pub matrix: usize,
+    pub chondrule: usize,
 }
 
 fn select(f: &RunFile, t: &TracerTable) -> Result<Selection, String> {
@@ -384,17 +384,33 @@ fn shock_sample(h: &History, t: &TracerTable, s: &Selection, o: &Options, period
     Ok(lo)
 }
 
+/// The sample tracers, those shocked at the last history sample, the displacement
+/// threshold (m) and the period along y (m).
+pub(crate) struct FinalSelection {
+    pub s: Selection,
+    pub shocked: Vec<usize>,
+    pub threshold: f64,
+    pub period: f64,
+}
+
+pub(crate) fn final_selection(f: &RunFile, t: &TracerTable, h: &History, o: &Options) -> Result<FinalSelection, String> {
+    let s = select(f, t)?;
+    let (xn, yn) = f.grid_nodes()?;
+    let (dx, period) = (xn[1] - xn[0], yn[yn.len() - 1] - yn[0]);
+    let threshold = o.min_displacement.unwrap_or(dx);
+    let d_end = displacements(h, t, &s.sample, h.len() - 1, period)?;
+    let shocked = s.sample.iter().zip(&d_end).filter(|&(_, &d)| d > threshold).map(|(&n, _)| n).collect();
+    Ok(FinalSelection { s, shocked, threshold, period })
+}
+
 /// Reduces the run file at `path` (see the module docs for the rules).
 pub fn analyze_file(path: &Path, o: &Options) -> Result<Reduction, String> {
     o.validate()?;
     let f = RunFile::open(path)?;
     let facts = scene_facts(&f)?;
     let t = f.tracers()?;
-    let s = select(&f, &t)?;
     let h = f.history(t.len())?;
-    let (xn, yn) = f.grid_nodes()?;
-    let (dx, period) = (xn[1] - xn[0], yn[yn.len() - 1] - yn[0]);
-    let threshold = o.min_displacement.unwrap_or(dx);
+    let FinalSelection { s, shocked, threshold, period } = final_selection(&f, &t, &h, o)?;
     let last = h.len() - 1;
 
     let mut nan_values = 0;
@@ -414,8 +430,6 @@ pub fn analyze_file(path: &Path, o: &Options) -> Result<Reduction, String> {
     let (phi_bi, _) = stat(s.sample.iter().map(|&n| (phi0[n], t.volume0[n])).collect());
 
     // Final state over the shocked sample tracers, weighted by V_f.
-    let d_end = displacements(&h, &t, &s.sample, last, period)?;
-    let shocked: Vec<usize> = s.sample.iter().zip(&d_end).filter(|&(_, &d)| d > threshold).map(|(&n, _)| n).collect();
     let shocked_share_end = shocked.iter().map(|&n| t.volume0[n]).sum::<f64>() / v0_total;
     let (phi_f, temp_f) = (h.sample("porosity", last)?, h.sample("temperature", last)?);
     let vf_total: f64 = shocked.iter().map(|&n| t.volume[n]).sum();

@@ -1,21 +1,136 @@
-//! Pictures of one analysed run: the final-state fields (`final_<field>.png`, the
-//! viridis pictures of [`crate::output::png`]) and the final material layout.
+//! Plots of one analysed run (METHOD.md §5), written by `mesoshock analyze --plots DIR`:
+//!
+//! * `histograms.png`: peak pressure, peak temperature and final porosity of the
+//!   shocked sample tracers, matrix and chondrules, as shares of each component's
+//!   final volume per bin (30 bins over the common range).
+//! * `pressure_profiles.png`: pressure against x at four times (a quarter, half,
+//!   three quarters and all of the time to the shock time t_sh, then the end),
+//!   from the tracer histories: in each column of cells, the mean over the tracers
+//!   in it weighted by their initial volumes, with its 1σ band (population).
+//! * `porosity_strips.png`: final matrix porosity in strips 5 cells wide by the
+//!   tracers' starting x, through cover and sample, mean ± 1σ weighted by final volume.
+//! * `final_<field>.png`, `final_materials.png`: the last snapshot's fields.
 
-use super::Options;
+use super::{FinalSelection, Options, final_selection};
 use crate::output::png::{field_image, material_image};
-use crate::output::read::RunFile;
+use crate::output::read::{RunFile, TracerTable};
+use crate::plot::{Chart, PALETTE, Series, save_tiled_png};
 use std::path::{Path, PathBuf};
 
 /// Fields drawn from the last snapshot, when the run file holds them.
 const FINAL_FIELDS: [&str; 4] = ["pressure", "density", "porosity", "temperature_matrix"];
+const BINS: usize = 30;
+const STRIP_CELLS: f64 = 5.0;
 
 /// Writes every plot of the run at `path` into `dir` (created if missing); returns the files.
-pub fn write_all(path: &Path, _o: &Options, dir: &Path) -> Result<Vec<PathBuf>, String> {
+pub fn write_all(path: &Path, o: &Options, dir: &Path) -> Result<Vec<PathBuf>, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let f = RunFile::open(path)?;
-    let mut written = Vec::new();
+    let t = f.tracers()?;
+    let h = f.history(t.len())?;
+    let sel = final_selection(&f, &t, &h, o)?;
+    let last = h.len() - 1;
+    let porosity = h.sample("porosity", last)?;
+    let mut written = vec![histograms(&t, &sel, &porosity, &dir.join("histograms.png"))?];
+    let t_sh = super::analyze_file(path, o)?.get("shock_time").unwrap_or(f64::NAN);
+    let (xn, _) = f.grid_nodes()?;
+    let times: Vec<f64> = [0.25, 0.5, 0.75, 1.0].iter().map(|q| q * t_sh).chain([h.time[last]]).collect();
+    let p = dir.join("pressure_profiles.png");
+    let mut chart = Chart::new(900, 520).title("Pressure along the shock direction").x_label("x (m)").y_label("pressure (Pa)").legend(true);
+    for (i, &time) in times.iter().enumerate() {
+        let k = (0..h.len()).min_by(|&a, &b| (h.time[a] - time).abs().total_cmp(&(h.time[b] - time).abs())).unwrap_or(last);
+        let (x, pr) = (h.sample("x", k)?, h.sample("pressure", k)?);
+        let (xs, mean, sd) = binned(&x, &pr, &t.volume0, &(0..t.len()).collect::<Vec<_>>(), &xn);
+        let lo: Vec<f64> = mean.iter().zip(&sd).map(|(m, s)| m - s).collect();
+        let hi: Vec<f64> = mean.iter().zip(&sd).map(|(m, s)| m + s).collect();
+        let c = PALETTE[i % PALETTE.len()];
+        chart.push(Series::band(&xs, &lo, &hi).colour(c));
+        chart.push(Series::line(&xs, &mean).colour(c).label(&format!("t = {:.3e} s", h.time[k])));
+    }
+    chart.save_png(&p)?;
+    written.push(p);
+    written.push(strips(&t, &sel, &porosity, &xn, &dir.join("porosity_strips.png"))?);
     written.extend(final_fields(&f, dir)?);
     Ok(written)
+}
+
+/// Volume-weighted mean and population σ of `q` over the tracers `idx`, binned by
+/// `x` into the intervals of `edges`; bins without tracers are left out.
+fn binned(x: &[f64], q: &[f64], w: &[f64], idx: &[usize], edges: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+    let nb = edges.len() - 1;
+    let (x0, width) = (edges[0], (edges[nb] - edges[0]) / nb as f64);
+    let mut members: Vec<Vec<(f64, f64)>> = vec![Vec::new(); nb];
+    for &n in idx {
+        let b = ((x[n] - x0) / width).floor();
+        if b >= 0.0 && (b as usize) < nb && q[n].is_finite() {
+            members[b as usize].push((q[n], w[n]));
+        }
+    }
+    let (mut xs, mut means, mut sds) = (Vec::new(), Vec::new(), Vec::new());
+    for (b, m) in members.iter().enumerate() {
+        let (mean, sd, _) = super::weighted_mean_sd(m.iter().copied());
+        if mean.is_finite() {
+            xs.push(0.5 * (edges[b] + edges[b + 1]));
+            means.push(mean);
+            sds.push(sd);
+        }
+    }
+    (xs, means, sds)
+}
+
+/// Shares of final volume per bin for each component, for one quantity.
+fn component_histogram(title: &str, unit: &str, q: &[f64], t: &TracerTable, sel: &FinalSelection) -> Chart {
+    let finite: Vec<f64> = sel.shocked.iter().map(|&n| q[n]).filter(|v| v.is_finite()).collect();
+    let lo = finite.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = finite.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let hi = if hi > lo { hi } else { lo + 1.0 };
+    let edges: Vec<f64> = (0..=BINS).map(|k| lo + (hi - lo) * k as f64 / BINS as f64).collect();
+    let mut chart = Chart::new(520, 400).title(title).x_label(unit).y_label("share of component volume").legend(true);
+    for (i, (name, m)) in [("matrix", sel.s.matrix), ("chondrules", sel.s.chondrule)].into_iter().enumerate() {
+        let mut heights = vec![0.0; BINS];
+        let mut total = 0.0;
+        for &n in sel.shocked.iter().filter(|&&n| t.material[n] == m && q[n].is_finite()) {
+            let b = (((q[n] - lo) / (hi - lo)) * BINS as f64).floor().clamp(0.0, (BINS - 1) as f64) as usize;
+            heights[b] += t.volume[n];
+            total += t.volume[n];
+        }
+        if total > 0.0 {
+            heights.iter_mut().for_each(|h| *h /= total);
+            chart.push(Series::histogram(&edges, &heights).colour(PALETTE[i]).alpha(0.5).label(name));
+        }
+    }
+    chart
+}
+
+fn histograms(t: &TracerTable, sel: &FinalSelection, porosity: &[f64], path: &Path) -> Result<PathBuf, String> {
+    let charts = [
+        component_histogram("Peak pressure", "Pa", &t.peak_pressure, t, sel),
+        component_histogram("Peak temperature", "K", &t.peak_temperature, t, sel),
+        component_histogram("Final porosity", "porosity", porosity, t, sel),
+    ];
+    save_tiled_png(path, &charts, 3)?;
+    Ok(path.to_path_buf())
+}
+
+/// Final matrix porosity in strips of [`STRIP_CELLS`] cells by starting x, cover and sample.
+fn strips(t: &TracerTable, sel: &FinalSelection, porosity: &[f64], xn: &[f64], path: &Path) -> Result<PathBuf, String> {
+    let plates: Vec<usize> = ["cover", "sample"].iter().filter_map(|p| t.plate_index(p)).collect();
+    let idx: Vec<usize> = (0..t.len()).filter(|&n| t.material[n] == sel.s.matrix && plates.contains(&t.plate[n])).collect();
+    let lo = idx.iter().map(|&n| t.x0[n]).fold(f64::INFINITY, f64::min);
+    let hi = idx.iter().map(|&n| t.x0[n]).fold(f64::NEG_INFINITY, f64::max);
+    let width = STRIP_CELLS * (xn[1] - xn[0]);
+    let nb = (((hi - lo) / width).ceil() as usize).max(1);
+    let edges: Vec<f64> = (0..=nb).map(|k| lo + k as f64 * width).collect();
+    let (xs, mean, sd) = binned(&t.x0, porosity, &t.volume, &idx, &edges);
+    let mut chart = Chart::new(900, 480).title("Final matrix porosity in 5-cell strips (cover, sample)").x_label("starting x (m)").y_label("matrix porosity").legend(true);
+    if let Some(p) = t.plate_index("sample") {
+        let x_s = idx.iter().filter(|&&n| t.plate[n] == p).map(|&n| t.x0[n]).fold(f64::INFINITY, f64::min);
+        chart.push(Series::rect(x_s, f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY).label("sample").alpha(0.1));
+    }
+    chart.push(Series::error_bars(&xs, &mean, &sd).colour(PALETTE[0]));
+    chart.push(Series::line(&xs, &mean).colour(PALETTE[0]).label("mean ± 1σ"));
+    chart.save_png(path)?;
+    Ok(path.to_path_buf())
 }
 
 /// The last snapshot's fields and materials as pictures.
