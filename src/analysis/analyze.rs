@@ -220,7 +220,8 @@ impl Reduction {
             };
             let (unit, meaning) = describe(base);
             let meaning = if sd { format!("1σ of {base}") } else { meaning.to_string() };
-            s.push_str(&format!("  {k:<17} {:>14} {unit:<5} {meaning}\n", number(v)));
+            let shown = if v.is_nan() { "n/a".to_string() } else if v.fract() == 0.0 && v.abs() < 1e15 { format!("{v}") } else { format!("{v:.5e}") };
+            s.push_str(&format!("  {k:<17} {shown:>14} {unit:<5} {meaning}\n"));
         }
         s
     }

@@ -122,7 +122,7 @@ fn strips(t: &TracerTable, sel: &FinalSelection, porosity: &[f64], xn: &[f64], p
     let nb = (((hi - lo) / width).ceil() as usize).max(1);
     let edges: Vec<f64> = (0..=nb).map(|k| lo + k as f64 * width).collect();
     let (xs, mean, sd) = binned(&t.x0, porosity, &t.volume, &idx, &edges);
-    let mut chart = Chart::new(900, 480).title("Final matrix porosity in 5-cell strips (cover, sample)").x_label("starting x (m)").y_label("matrix porosity").legend(true);
+    let mut chart = Chart::new(900, 480).title("Final matrix porosity, 5-cell strips").x_label("starting x (m)").y_label("matrix porosity").legend(true);
     if let Some(p) = t.plate_index("sample") {
         let x_s = idx.iter().filter(|&&n| t.plate[n] == p).map(|&n| t.x0[n]).fold(f64::INFINITY, f64::min);
         chart.push(Series::rect(x_s, f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY).label("sample").alpha(0.1));
