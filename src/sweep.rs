@@ -263,7 +263,11 @@ pub fn analyze_to_json(h5: &Path, json: &Path, o: &Options) -> Result<Reduction,
 
 /// A shell word: quoted when it holds anything but safe characters.
 fn shell_word(s: &str) -> String {
-    if !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || "-_./=+:,".contains(c)) { s.to_string() } else { format!("'{}'", s.replace('\'', "'\\''")) }
+    if !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || "-_./=+:,".contains(c)) {
+        s.to_string()
+    } else {
+        format!("'{}'", s.replace('\'', "'\\''"))
+    }
 }
 
 fn log_line(dir: &Path, line: &str) {

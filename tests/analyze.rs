@@ -156,9 +156,7 @@ fn synthetic_file_gives_the_hand_computed_reduction() {
     close(&r, "T_cf", t_cf);
     close(&r, "T_cf_sd", t_cf_sd);
     close(&r, "T_bp", mean_sd(&PEAK_T, &VF, &shocked).0);
-    for (key, q, idx) in
-        [("P_mp", &PEAK_P, &matrix), ("T_mp", &PEAK_T, &matrix), ("P_cp", &PEAK_P, &chondrules), ("T_cp", &PEAK_T, &chondrules)]
-    {
+    for (key, q, idx) in [("P_mp", &PEAK_P, &matrix), ("T_mp", &PEAK_T, &matrix), ("P_cp", &PEAK_P, &chondrules), ("T_cp", &PEAK_T, &chondrules)] {
         let (m, sd) = mean_sd(q, &VF, idx);
         close(&r, key, m);
         close(&r, &format!("{key}_sd"), sd);
@@ -200,9 +198,36 @@ fn options_change_the_selection_and_bad_values_are_refused() {
     let row: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(header.len(), row.len());
     let at = |k: &str| row[header.iter().position(|h| *h == k).unwrap_or_else(|| panic!("no column {k}"))];
-    for key in ["matrix_material", "v_i", "A_mi", "phi_mi", "phi_bi", "A_mf", "phi_mf", "phi_mf_sd", "phi_bf", "P_sh", "T_bf", "T_bp", "P_mp", "P_mp_sd", "T_mf",
-        "T_mf_sd", "T_mp", "T_mp_sd", "P_cp", "P_cp_sd", "T_cf", "T_cf_sd", "T_cp", "T_cp_sd", "cppr", "cells", "wall_seconds", "seed"]
-    {
+    for key in [
+        "matrix_material",
+        "v_i",
+        "A_mi",
+        "phi_mi",
+        "phi_bi",
+        "A_mf",
+        "phi_mf",
+        "phi_mf_sd",
+        "phi_bf",
+        "P_sh",
+        "T_bf",
+        "T_bp",
+        "P_mp",
+        "P_mp_sd",
+        "T_mf",
+        "T_mf_sd",
+        "T_mp",
+        "T_mp_sd",
+        "P_cp",
+        "P_cp_sd",
+        "T_cf",
+        "T_cf_sd",
+        "T_cp",
+        "T_cp_sd",
+        "cppr",
+        "cells",
+        "wall_seconds",
+        "seed",
+    ] {
         assert!(!at(key).is_empty(), "{key} empty");
     }
     let json = analyze(&path, &[]);

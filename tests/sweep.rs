@@ -74,7 +74,26 @@ fn sweep_runs_resumes_and_collects_the_seed_spread() {
     let col = |k: &str| header.iter().position(|h| h == k).unwrap_or_else(|| panic!("no column {k}"));
     let runs: Vec<&Vec<String>> = rows.iter().filter(|r| r[0] == "run").collect();
     assert_eq!(runs.len(), 6);
-    for key in ["v_i", "A_mi", "phi_mi", "phi_bi", "A_mf", "phi_mf", "phi_mf_sd", "phi_bf", "P_sh", "T_bf", "T_bp", "P_mp", "P_mp_sd", "T_mf", "T_mp", "P_cp", "T_cf", "T_cp"] {
+    for key in [
+        "v_i",
+        "A_mi",
+        "phi_mi",
+        "phi_bi",
+        "A_mf",
+        "phi_mf",
+        "phi_mf_sd",
+        "phi_bf",
+        "P_sh",
+        "T_bf",
+        "T_bp",
+        "P_mp",
+        "P_mp_sd",
+        "T_mf",
+        "T_mp",
+        "P_cp",
+        "T_cf",
+        "T_cp",
+    ] {
         assert!(runs.iter().all(|r| r[col(key)].parse::<f64>().is_ok_and(f64::is_finite)), "{key}");
     }
     let num = |r: &Vec<String>, k: &str| r[col(k)].parse::<f64>().unwrap();

@@ -102,8 +102,29 @@ impl Options {
 
 /// The paper's per-run numbers in table order (METHOD.md §5), after `matrix_material`.
 pub const RESULT_KEYS: [&str; 23] = [
-    "v_i", "A_mi", "phi_mi", "phi_bi", "A_mf", "phi_mf", "phi_mf_sd", "phi_bf", "P_sh", "T_bf", "T_bp", "P_mp", "P_mp_sd", "T_mf", "T_mf_sd", "T_mp", "T_mp_sd",
-    "P_cp", "P_cp_sd", "T_cf", "T_cf_sd", "T_cp", "T_cp_sd",
+    "v_i",
+    "A_mi",
+    "phi_mi",
+    "phi_bi",
+    "A_mf",
+    "phi_mf",
+    "phi_mf_sd",
+    "phi_bf",
+    "P_sh",
+    "T_bf",
+    "T_bp",
+    "P_mp",
+    "P_mp_sd",
+    "T_mf",
+    "T_mf_sd",
+    "T_mp",
+    "T_mp_sd",
+    "P_cp",
+    "P_cp_sd",
+    "T_cf",
+    "T_cf_sd",
+    "T_cp",
+    "T_cp_sd",
 ];
 
 /// Run metadata and selection figures reported beside the results.
@@ -220,7 +241,13 @@ impl Reduction {
             };
             let (unit, meaning) = describe(base);
             let meaning = if sd { format!("1σ of {base}") } else { meaning.to_string() };
-            let shown = if v.is_nan() { "n/a".to_string() } else if v.fract() == 0.0 && v.abs() < 1e15 { format!("{v}") } else { format!("{v:.5e}") };
+            let shown = if v.is_nan() {
+                "n/a".to_string()
+            } else if v.fract() == 0.0 && v.abs() < 1e15 {
+                format!("{v}")
+            } else {
+                format!("{v:.5e}")
+            };
             s.push_str(&format!("  {k:<17} {shown:>14} {unit:<5} {meaning}\n"));
         }
         s

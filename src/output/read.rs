@@ -196,8 +196,7 @@ impl History<'_> {
     /// Quantity `q` (one of [`HISTORY_QUANTITIES`]) of every tracer at sample `k`.
     pub fn sample(&self, q: &str, k: usize) -> Result<Vec<f64>, String> {
         let f = self.file;
-        let (path, start, rows) =
-            if self.streamed { (format!("tracers/stream/{q}"), k * self.n, self.n) } else { (format!("tracers/history/{q}"), k, 1) };
+        let (path, start, rows) = if self.streamed { (format!("tracers/stream/{q}"), k * self.n, self.n) } else { (format!("tracers/history/{q}"), k, 1) };
         let v = f.dataset(&path)?.read_f64_rows(start as u64, rows as u64).map_err(|e| f.err(&format!("reading sample {k} of /{path}"), e))?;
         if v.len() != self.n {
             return Err(f.err(&format!("/{path}"), format!("sample {k} holds {} values for {} tracers", v.len(), self.n)));

@@ -160,7 +160,14 @@ fn csv_table(levels: &[Level]) -> String {
     for l in levels {
         let r = &l.reduction;
         let g = |k: &str| r.get(k).unwrap_or(f64::NAN);
-        let mut row = vec![number(l.cppr), number(g("cells")), number(g("cycles")), number(l.cost.wall_seconds), l.cost.peak_memory.map_or(String::new(), |m| m.to_string()), r.matrix_material.clone()];
+        let mut row = vec![
+            number(l.cppr),
+            number(g("cells")),
+            number(g("cycles")),
+            number(l.cost.wall_seconds),
+            l.cost.peak_memory.map_or(String::new(), |m| m.to_string()),
+            r.matrix_material.clone(),
+        ];
         for k in RESULT_KEYS {
             row.push(number(g(k)));
             row.push(number(rel_diff(g(k), finest.get(k).unwrap_or(f64::NAN))));
@@ -190,7 +197,9 @@ fn error_plot(levels: &[Level], path: &Path) -> Result<(), String> {
         chart.push(Series::line(&walls, &err).label(k).colour(colour));
         chart.push(Series::scatter(&walls, &err).colour(colour));
     }
-    let top = coarse.iter().map(|l| PLOT_KEYS.iter().map(|k| rel_diff(l.reduction.get(k).unwrap_or(f64::NAN), finest.get(k).unwrap_or(f64::NAN)).abs()).fold(0.0, f64::max));
+    let top = coarse
+        .iter()
+        .map(|l| PLOT_KEYS.iter().map(|k| rel_diff(l.reduction.get(k).unwrap_or(f64::NAN), finest.get(k).unwrap_or(f64::NAN)).abs()).fold(0.0, f64::max));
     for (l, y) in coarse.iter().zip(top) {
         if y > 0.0 {
             chart.push(Series::text(l.cost.wall_seconds, y, &format!("{} cppr", l.cppr)));
