@@ -3,6 +3,7 @@
 //! so a wall node carries half a dual cell and totals are not double counted.
 //! Sums are ordered by rows, so they are the same bits for any thread count.
 
+use super::Direction;
 use super::kernel::ordered_sum;
 use crate::grid::Grid;
 
@@ -60,4 +61,21 @@ pub fn totals(g: &Grid, rho: &[f64], e: &[f64], u: &[f64], v: &[f64]) -> Totals 
     let (mass, internal_energy) = cell_totals(g, rho, e);
     let (momentum_x, momentum_y, kinetic_energy) = node_totals(g, rho, u, v);
     Totals { mass, momentum_x, momentum_y, internal_energy, kinetic_energy }
+}
+
+/// Mass (kg/m) that one remap sweep along `dir` carried out of the domain through
+/// its two boundary faces, from the sweep's face mass fluxes `mass_flux` (kg/m at
+/// the low face of each cell, positive along +x / +y): the high-side face flux minus
+/// the low-side one, summed in row order. Walls carry none and periodic sides cancel,
+/// so the interior mass changes by exactly minus this.
+pub fn boundary_mass_outflow(g: &Grid, dir: Direction, mass_flux: &[f64]) -> f64 {
+    let (along, across) = match dir {
+        Direction::X => (g.nx as isize, g.ny as isize),
+        Direction::Y => (g.ny as isize, g.nx as isize),
+    };
+    let face = |a: isize, c: isize| match dir {
+        Direction::X => mass_flux[g.c(a, c)],
+        Direction::Y => mass_flux[g.c(c, a)],
+    };
+    (0..across).map(|c| face(along, c) - face(0, c)).sum()
 }

@@ -269,6 +269,10 @@ pub struct Solver {
     /// for the profile of where a cycle's time goes.
     pub eos_seconds: f64,
     pub cycle_seconds: f64,
+    /// Mass (kg/m) the remap has carried out through the domain's boundary faces
+    /// since the start (negative for inflow), so that a mass balance can tell
+    /// outflow from drift.
+    pub mass_outflow: f64,
 }
 
 impl Solver {
@@ -290,7 +294,7 @@ impl Solver {
         bc.enforce_walls(&g, &mut state.xvel0, &mut state.yvel0);
         bc.fill_nodes(&g, &mut state.xvel0, Component::X);
         bc.fill_nodes(&g, &mut state.yvel0, Component::Y);
-        Self { state, ws, eos, materials, bc, params, tracers: None, stages, eos_seconds: 0.0, cycle_seconds: 0.0 }
+        Self { state, ws, eos, materials, bc, params, tracers: None, stages, eos_seconds: 0.0, cycle_seconds: 0.0, mass_outflow: 0.0 }
     }
 
     /// Adds tracers (they need the per-material state); the `tracers` stage joins
@@ -590,6 +594,7 @@ impl Solver {
                 }
             }
         }
+        self.mass_outflow += diagnostics::boundary_mass_outflow(&g, dir, &self.ws.mass_flux);
         self.bc.fill_cells(&g, &mut s.density1);
         self.bc.fill_cells(&g, &mut s.energy1);
         advec_mom::advec_mom(&g, dir, self.params.remap_ke_fix, &s.density1, &mut s.energy1, &mut s.xvel1, &mut s.yvel1, &mut self.ws);
