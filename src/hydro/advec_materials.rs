@@ -104,7 +104,18 @@ fn face_shares(mats: &MaterialState, dir: Direction, k: usize, w: f64, high: boo
         total += share[n];
     }
     if total <= 0.0 {
-        return share;
+        // Each phase is reconstructed on its own, so in a cell next to a third phase
+        // the half-planes need not tile the cell, and none may reach the strip. The
+        // face's volume still leaves the donor, so it must take matter with it:
+        // fall back to the donor's fractions. (Returning no shares kept the matter
+        // while the cell shrank, and the fractions summed to 1 + w.)
+        for n in 0..phases {
+            share[n] = if cap[n] > 0.0 { phase_fraction(&mats.vf1, n, k) } else { 0.0 };
+            total += share[n];
+        }
+        if total <= 0.0 {
+            return share;
+        }
     }
     for n in 0..phases {
         share[n] /= total;
