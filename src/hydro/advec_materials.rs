@@ -168,6 +168,7 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
         {
             let mats_ref = &*mats;
             let (vf, rho, e) = (&mats_ref.vf1[m], &mats_ref.rho1[m], &mats_ref.e1[m]);
+            let vf_all = &mats_ref.vf1;
             par_fill_n(g, [&mut vflux, &mut mflux, &mut eflux], fr, jr, |k, _, _| {
                 let flux = along_flux[k];
                 let (dn, up, dw) = donor_cells(k, flux, d);
@@ -176,7 +177,12 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
                     return [0.0, 0.0, 0.0];
                 }
                 let w = (flux.abs() / pre[dn]).min(1.0);
-                let share = if fd >= PURE { 1.0 } else { face_shares(mats_ref, dir, dn, w, flux > 0.0)[m] };
+                // The whole flux only when no other material is in the donor: a trace
+                // below 1 − PURE of another one still takes its own share, and the
+                // shares of one face must sum to 1 (they summed to 1 + 1e-9, and the
+                // receiving cell's fractions above 1).
+                let alone = fd >= PURE && (0..vf_all.len()).all(|n| n == m || vf_all[n][dn] <= F_EPS);
+                let share = if alone { 1.0 } else { face_shares(mats_ref, dir, dn, w, flux > 0.0)[m] };
                 let vm = flux * share;
                 let smooth = fd >= PURE && vf[up] >= PURE && vf[dw] >= PURE;
                 let rho_f = if smooth { rho[dn] + 0.5 * (1.0 - w) * superbee_slope(rho[up], rho[dn], rho[dw]) } else { rho[dn] };
