@@ -229,7 +229,9 @@ impl MaterialState {
                 let vnew = (vm + share).max(0.5 * vm);
                 let dvm = vnew - vm;
                 let heat = work.map_or(0.0, |w| if rho_cell[k] > 0.0 { w[k] / (rho_cell[k] * vol) } else { 0.0 });
-                [rho[k] * vm / vnew, e[k] + heat - (p[m][k] + q[k]) * dvm / (rho[k] * vm), vnew / (vol + dvk)]
+                let into_void = dvk > 0.0 && dvm > 0.0 && holds_void(vf0, k);
+                let p_work = if into_void { release_work_pressure(p[m][k], rho[k], c[k], dvm / vm) } else { p[m][k] };
+                [rho[k] * vm / vnew, e[k] + heat - (p_work + q[k]) * dvm / (rho[k] * vm), vnew / (vol + dvk)]
             });
         }
     }
@@ -392,6 +394,24 @@ fn partial_pressure(vf: &[Vec<f64>], p: &[Vec<f64>], c: &[Vec<f64>], k: usize) -
 fn release_volume(vm: f64, p: f64, rho: f64, c: f64) -> f64 {
     let k = rho * c * c;
     if k > 0.0 { vm * p.max(0.0) / k } else { f64::INFINITY }
+}
+
+/// Whether cell `k` holds void (above the closure's 1e-9 threshold).
+#[inline]
+fn holds_void(vf: &[Vec<f64>], k: usize) -> bool {
+    1.0 - vf.iter().map(|v| v[k]).sum::<f64>() > 1e-9
+}
+
+/// Mean pressure (Pa) of a material of pressure `p`, density `rho` and sound speed
+/// `c` over a growth by the volumetric strain `strain` = ΔV/V into void: the
+/// trapezoid P − ½ρc²·ΔV/V on the same linear release path as [`release_volume`],
+/// between P and P/2 since the growth is at most the release volume. The start
+/// pressure alone is right only for small steps: a chondrule sliver at 54 GPa in a
+/// cell turning to void released 20 % of its volume in one step, lost twice its
+/// stored elastic energy and came out at −4.6·10⁵ J/kg, below the cold curve.
+#[inline]
+fn release_work_pressure(p: f64, rho: f64, c: f64, strain: f64) -> f64 {
+    p - 0.5 * rho * c * c * strain
 }
 
 /// Volume change of material `m` in cell `k` under the closure of the module docs;
