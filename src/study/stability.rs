@@ -514,7 +514,8 @@ pub fn cases(size: Size) -> Vec<Case> {
     let d = dims(size);
     let planar = |name, what, sets: &[&str]| Case { name, what, build: Build::Planar(sets.iter().map(|s| s.to_string()).collect()), size, slivers: None };
     let hand = |name, what, text: String, slivers| Case { name, what, build: Build::Text(text), size, slivers };
-    let fine = if size == Size::Small { "resolution.cppr=8" } else { "resolution.cppr=12" };
+    // The fine case is narrower and shorter in the small matrix to stay a few seconds.
+    let fine: &[&str] = if size == Size::Small { &["resolution.cppr=8", "sample.width=1.2e-3", "time.end=0.6e-6"] } else { &["resolution.cppr=12"] };
     vec![
         planar("reference", "the reference mixture (A_mi 0.7, φ_mi 0.7, dunite) at 2 km/s", &[]),
         planar("v0.1", "impact at 0.1 km/s", &["impact.velocity=100"]),
@@ -530,7 +531,7 @@ pub fn cases(size: Size) -> Vec<Case> {
         hand("slivers", "volume fractions of 1e-6 seeded on every interface", single_chondrule(&d), Some(1e-6)),
         hand("oblique", "a chondrule hit by a flyer tilted by 30°", oblique(&d), None),
         planar("coarse", "the coarsest resolution, 2.5 cppr", &["resolution.cppr=2.5"]),
-        planar("fine", "a fine resolution (8 cppr small, 12 full)", &[fine]),
+        planar("fine", "a fine resolution (8 cppr small, 12 full)", fine),
     ]
 }
 
