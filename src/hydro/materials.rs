@@ -450,8 +450,16 @@ fn partial_pressure(vf: &[Vec<f64>], rho: &[Vec<f64>], p: &[Vec<f64>], c: &[Vec<
 #[inline]
 fn release_volume(vm: f64, p: f64, rho: f64, c: f64) -> f64 {
     let k = rho * c * c;
-    if k > 0.0 { vm * p.max(0.0) / k } else { f64::INFINITY }
+    if k > 0.0 { vm * (p.max(0.0) / k).min(MAX_RELEASE_STRAIN) } else { f64::INFINITY }
 }
+
+/// Largest growth ΔV/V of a material into void in one step. The release estimate
+/// P/(ρc²) is a linearisation about the current state; on a flat stretch of the
+/// isentrope it is far off: a dunite sliver on the solid–solid transition plateau
+/// (4872 kg/m³, 69 GPa, c = 821 m/s) got ΔV/V = 21 in one step, did its work at
+/// tens of GPa over it and came out at −1.4·10⁸ J/kg (stability case abundance0.9,
+/// full size). Limited, the release takes several steps, each from its own state.
+const MAX_RELEASE_STRAIN: f64 = 0.1;
 
 /// Whether cell `k` holds void (above the closure's 1e-9 threshold).
 #[inline]
