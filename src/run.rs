@@ -376,6 +376,7 @@ pub fn run_checkpointed(scene: &Scene, scene_path: &Path, scene_text: &str, opts
             if let Some(p) = &checkpoint_path {
                 refuse_existing_checkpoint(p, opts.force, None)?;
             }
+            refuse_existing_pictures(&opts.output, png_fields, opts.force)?;
             let writer = RunWriter::create(&opts.output, &prov, &g.x_nodes(), &g.y_nodes(), opts.force)?;
             if let (Some(t), Some(m)) = (&fresh.tracers, &fresh.materials) {
                 tracer_output::write_table(&writer, t, &m.names, &setup::plate_names(scene))?;
@@ -501,6 +502,22 @@ pub fn run_checkpointed(scene: &Scene, scene_path: &Path, scene_text: &str, opts
         Some(reason) => lp.writer.abort(&summary, &lp.progress.diag, reason)?,
     };
     Ok(RunReport { path, summary, failure, signal, stages, checkpoint, stopped_as_asked })
+}
+
+/// Refuses, without `force`, the files a run writes beside its output that exist
+/// already: the XDMF descriptor and the pictures of the first snapshot.
+fn refuse_existing_pictures(output: &Path, png_fields: &[String], force: bool) -> Result<(), OutputError> {
+    if force {
+        return Ok(());
+    }
+    let stem = output.with_extension("");
+    let pictures = png_fields.iter().map(|f| PathBuf::from(format!("{}_{f}_{:06}.png", stem.display(), 0)));
+    for path in std::iter::once(crate::output::hdf5::xmf_path_for(output)).chain(pictures) {
+        if path.exists() {
+            return Err(OutputError::Exists { path });
+        }
+    }
+    Ok(())
 }
 
 /// Refuses to overwrite an existing checkpoint file without `--force`, except the

@@ -35,6 +35,7 @@ pub fn validate(s: &Scene) -> Check {
     if nx.saturating_mul(ny) > MAX_CELLS {
         return fail("grid.cells", format!("value [{nx}, {ny}] asks for {} cells; at most {MAX_CELLS} are allowed", nx.saturating_mul(ny)));
     }
+    refuse_beyond_memory(s)?;
     positive("grid.size.0", s.grid.size[0])?;
     positive("grid.size.1", s.grid.size[1])?;
     finite("grid.origin", &s.grid.origin)?;
@@ -311,4 +312,56 @@ pub fn strength_params(ss: &super::StrengthSpec) -> Result<crate::strength::Stre
     set(&mut p.softening_xi, ss.softening_xi);
     p.validate()?;
     Ok(p)
+}
+
+/// Bytes a run of `s` holds per padded cell, from the layout of the solver's state
+/// (state.rs, hydro/*.rs): 32 single-material arrays; per material 12 arrays and a
+/// PLIC plane (3 values) per phase, 5 scratch arrays; 4 arrays per porous material,
+/// 12 for strength; about 20 values per tracer (one per cell by default); the cell
+/// fields of one snapshot. An estimate, within about 20 % of what a run uses.
+pub fn bytes_per_cell(s: &Scene) -> f64 {
+    let m = s.materials.len() as f64;
+    let mut words = 32.0;
+    if s.materials.len() > 1 || s.mesoscale.is_some() || s.tracers.is_some() {
+        words += 12.0 * m + 3.0 * (m + 1.0) + 5.0;
+    }
+    words += 4.0 * s.materials.iter().filter(|m| m.porosity.is_some()).count() as f64;
+    if s.materials.iter().any(|m| m.strength.is_some()) {
+        words += 12.0;
+    }
+    if s.tracers.is_some() {
+        words += 20.0;
+    }
+    words += 8.0 + 6.0 * m;
+    8.0 * words
+}
+
+/// Memory of this machine (bytes), where the system tells it.
+fn machine_memory() -> Option<f64> {
+    let info = std::fs::read_to_string("/proc/meminfo").ok()?;
+    let line = info.lines().find(|l| l.starts_with("MemTotal:"))?;
+    let kib: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kib * 1024.0)
+}
+
+/// Refuses a grid whose state would not fit in this machine's memory, before any
+/// of it is allocated.
+fn refuse_beyond_memory(s: &Scene) -> Check {
+    let [nx, ny] = s.grid.cells;
+    let padded = (nx as f64 + 7.0) * (ny as f64 + 7.0);
+    let need = padded * bytes_per_cell(s);
+    let Some(have) = machine_memory() else { return Ok(()) };
+    if need > have {
+        let key = if s.mesoscale.is_some() { "resolution" } else { "grid.cells" };
+        return fail(
+            key,
+            format!(
+                "{nx} × {ny} cells need about {:.1} GB of memory ({:.0} bytes per cell); this machine has {:.1} GB",
+                need / 1e9,
+                bytes_per_cell(s),
+                have / 1e9
+            ),
+        );
+    }
+    Ok(())
 }

@@ -166,7 +166,7 @@ pub fn parse(text: &str, source: &str) -> Result<Located, TableError> {
         let tok = Token { text: &v, line: ln as u32, col: 1 };
         let n = count(&tok, source, KEYS[slot])?;
         if !(2..=100_000_000).contains(&n) {
-            return Err(err(source, ln, TableErrorKind::Count, format!("{} = {n} must be at least 2", KEYS[slot])));
+            return Err(err(source, ln, TableErrorKind::Count, format!("{} = {n} must lie in 2..=100000000", KEYS[slot])));
         }
         Ok(n)
     };
@@ -212,7 +212,9 @@ pub fn parse(text: &str, source: &str) -> Result<Located, TableError> {
         let header_line = i + 1;
         i += 1;
         let start = positions.len();
-        let mut a = Vec::with_capacity(*len);
+        // The claimed size is checked against the values actually found below; each
+        // value takes at least two bytes of text, which bounds the reservation.
+        let mut a = Vec::with_capacity((*len).min(text.len() / 2));
         while i < lines.len() && !lines[i].trim_start().starts_with('[') {
             for t in tokens_of(lines[i], i as u32 + 1) {
                 a.push(number(&t, source)?);
