@@ -410,9 +410,16 @@ fn absurd_sizes_are_refused_with_the_key() {
     refused(&mesoshock(d, &["check", &sod, "--set", "grid.cells=[-4,1]"]), &["grid.cells"]);
     refused(&mesoshock(d, &["check", &reference, "--set", "resolution.cppr=1e5"]), &["resolution", "cells", "at most"]);
     refused(&mesoshock(d, &["check", &reference, "--set", "sample.width=100", "--set", "resolution.cppr=0.01"]), &["sample.width", "chondrules", "at most"]);
-    // A memory estimate above this machine's memory, within the cell limit.
-    refused(&mesoshock(d, &["run", &reference, "--set", "resolution.cppr=300", "-o", "x.h5"]), &["resolution", "GB of memory"]);
-    assert!(!d.join("x.h5.partial").exists());
+    // A memory estimate above this machine's memory (about 90 GB for these 1e8
+    // cells), within the cell limit; only where the machine has less than that.
+    let mem_total_gb = std::fs::read_to_string("/proc/meminfo")
+        .ok()
+        .and_then(|m| m.lines().find(|l| l.starts_with("MemTotal:")).and_then(|l| l.split_whitespace().nth(1)?.parse::<f64>().ok()))
+        .map(|kib| kib * 1024.0 / 1e9);
+    if mem_total_gb.is_some_and(|gb| gb < 80.0) {
+        refused(&mesoshock(d, &["run", &reference, "--set", "resolution.cppr=300", "-o", "x.h5"]), &["resolution", "GB of memory"]);
+        assert!(!d.join("x.h5.partial").exists());
+    }
 }
 
 /// A chondrule set that cannot be placed ends with a clear message, not a hang.
