@@ -18,7 +18,8 @@
 //! volume it gives up becomes void (SALEc `calculate_state_correct`). This is how
 //! spall and free surfaces open space in the grid.
 
-use super::kernel::{par_fill_n, par_fill2, par_fill3};
+use super::kernel::{par_fill_hinted, par_fill_n, par_fill2};
+use crate::eos::table::TableHint;
 use crate::eos::{Eos, EquationOfState};
 use crate::grid::Grid;
 use crate::porosity::EpsAlpha;
@@ -123,6 +124,19 @@ impl MaterialState {
         self.names.len()
     }
 
+    /// Bytes held by the per-material fields, fluxes, interface planes and scratch.
+    pub fn memory_bytes(&self) -> usize {
+        let f = |v: &[Vec<f64>]| v.iter().map(|a| a.capacity() * 8).sum::<usize>();
+        let per_material = [&self.vf0, &self.rho0, &self.e0, &self.vf1, &self.rho1, &self.e1, &self.p, &self.c, &self.t]
+            .iter()
+            .chain([&self.vflux[0], &self.vflux[1], &self.mflux, &self.eflux].iter())
+            .chain([&self.alpha0, &self.alpha1, &self.epsv0, &self.epsv1].iter())
+            .map(|v| f(v))
+            .sum::<usize>();
+        let planes = self.planes.iter().map(|p| p.capacity() * std::mem::size_of::<super::interface::HalfPlane>()).sum::<usize>();
+        per_material + planes + f(&self.tmp) + self.mixed.capacity() + self.stress.as_ref().map_or(0, |s| s.memory_bytes())
+    }
+
     /// Makes material `m` porous with the ε–α model; α starts at α0, ε_v at 0.
     pub fn set_porous(&mut self, g: &Grid, m: usize, model: EpsAlpha) {
         self.alpha0[m] = vec![model.alpha0; g.len()];
@@ -163,12 +177,12 @@ impl MaterialState {
             let (vf, rho, e, eos, alpha) = (&self.vf0[m], &self.rho0[m], &self.e0[m], &self.eos[m], &self.alpha0[m]);
             let ea = self.porosity[m].as_ref();
             if with_t {
-                crate::with_eos!(eos, model => par_fill3(g, &mut self.p[m], &mut self.c[m], &mut self.t[m], all.0, all.1, |k, _, _| {
-                    if vf[k] > F_EPS { porous_state_t(model, ea, rho[k], e[k], alpha.get(k).copied().unwrap_or(1.0)) } else { (0.0, 0.0, 0.0) }
+                crate::with_eos!(eos, model => par_fill_hinted(g, [&mut self.p[m], &mut self.c[m], &mut self.t[m]], all.0, all.1, |k, hint| {
+                    if vf[k] > F_EPS { porous_state_t(model, ea, rho[k], e[k], alpha.get(k).copied().unwrap_or(1.0), hint).into() } else { [0.0; 3] }
                 }));
             } else {
-                crate::with_eos!(eos, model => par_fill2(g, &mut self.p[m], &mut self.c[m], all.0, all.1, |k, _, _| {
-                    if vf[k] > F_EPS { porous_state(model, ea, rho[k], e[k], alpha.get(k).copied().unwrap_or(1.0)) } else { (0.0, 0.0) }
+                crate::with_eos!(eos, model => par_fill_hinted(g, [&mut self.p[m], &mut self.c[m]], all.0, all.1, |k, hint| {
+                    if vf[k] > F_EPS { porous_state_hinted(model, ea, rho[k], e[k], alpha.get(k).copied().unwrap_or(1.0), hint).into() } else { [0.0; 2] }
                 }));
             }
         }
@@ -183,8 +197,9 @@ impl MaterialState {
 
     /// Tension cut-off by void insertion; returns how many cells failed.
     pub fn insert_void(&mut self, g: &Grid) -> u64 {
+        use rayon::prelude::*;
         let mut events = 0;
-        let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
+        let with_t = self.needs_temperature();
         for m in 0..self.count() {
             let fixed = self.min_pressure[m];
             let stress = self.stress.as_ref();
@@ -194,37 +209,31 @@ impl MaterialState {
             // A stated limit, else the strength model's tension cut-off at the cell's damage.
             let pmin_at = |k: usize| fixed.or_else(|| stress.and_then(|s| s.min_pressure(m, k))).unwrap_or(f64::NEG_INFINITY);
             let (vf, rho, e, p, eos) = (&self.vf0[m], &self.rho0[m], &self.e0[m], &self.p[m], &self.eos[m]);
-            let failing = (0..g.ny as isize).flat_map(|j| (0..g.nx as isize).map(move |i| (i, j))).filter(|&(i, j)| {
-                let k = g.c(i, j);
-                vf[k] > F_EPS && p[k] < pmin_at(k)
-            });
-            let cells: Vec<usize> = failing.map(|(i, j)| g.c(i, j)).collect();
-            if cells.is_empty() {
-                continue;
-            }
-            events += cells.len() as u64;
-            let [t0, t1, t2, _, _] = &mut self.tmp;
-            t0.copy_from_slice(vf);
-            t1.copy_from_slice(rho);
-            t2.copy_from_slice(p);
-            let _ = all;
             let (ea, alpha) = (self.porosity[m].as_ref(), &self.alpha0[m]);
-            for &k in &cells {
-                let pmin = pmin_at(k);
-                let rho_new = relax_to_pressure(eos, ea, alpha.get(k).copied().unwrap_or(1.0), rho[k], e[k], pmin);
-                t0[k] = vf[k] * rho[k] / rho_new;
-                t1[k] = rho_new;
-                t2[k] = pmin;
-            }
-            if self.stress.is_some() || self.temperature_for_tracers {
-                let alpha_of = |k: usize| alpha.get(k).copied().unwrap_or(1.0);
-                for &k in &cells {
-                    self.t[m][k] = eos.temperature(alpha_of(k) * t1[k], e[k]);
+            // Rows in parallel, collected in row order: the same list for any thread count.
+            let failed: Vec<(usize, [f64; 4])> = (0..g.ny as isize)
+                .into_par_iter()
+                .flat_map_iter(|j| (0..g.nx as isize).map(move |i| g.c(i, j)))
+                .filter_map(|k| {
+                    let pmin = pmin_at(k);
+                    if vf[k] <= F_EPS || p[k] >= pmin {
+                        return None;
+                    }
+                    let a = alpha.get(k).copied().unwrap_or(1.0);
+                    let rho_new = relax_to_pressure(eos, ea, a, rho[k], e[k], pmin);
+                    let t = if with_t { eos.temperature(a * rho_new, e[k]) } else { 0.0 };
+                    Some((k, [vf[k] * rho[k] / rho_new, rho_new, pmin, t]))
+                })
+                .collect();
+            events += failed.len() as u64;
+            for (k, [f, r, pmin, t]) in failed {
+                self.vf0[m][k] = f;
+                self.rho0[m][k] = r;
+                self.p[m][k] = pmin;
+                if with_t {
+                    self.t[m][k] = t;
                 }
             }
-            std::mem::swap(&mut self.vf0[m], t0);
-            std::mem::swap(&mut self.rho0[m], t1);
-            std::mem::swap(&mut self.p[m], t2);
         }
         self.void_insertions += events;
         events
@@ -268,8 +277,8 @@ impl MaterialState {
         for m in 0..self.count() {
             let (vf, rho, e, eos, alpha) = (&self.vf1[m], &self.rho1[m], &self.e1[m], &self.eos[m], &self.alpha0[m]);
             let ea = self.porosity[m].as_ref();
-            crate::with_eos!(eos, model => par_fill2(g, &mut self.p[m], &mut self.c[m], all.0, all.1, |k, _, _| {
-                if vf[k] > F_EPS { porous_state(model, ea, rho[k], e[k], alpha.get(k).copied().unwrap_or(1.0)) } else { (0.0, 0.0) }
+            crate::with_eos!(eos, model => par_fill_hinted(g, [&mut self.p[m], &mut self.c[m]], all.0, all.1, |k, hint| {
+                if vf[k] > F_EPS { porous_state_hinted(model, ea, rho[k], e[k], alpha.get(k).copied().unwrap_or(1.0), hint).into() } else { [0.0; 2] }
             }));
         }
     }
@@ -399,12 +408,24 @@ pub fn porous_state<E: EquationOfState>(eos: &E, ea: Option<&EpsAlpha>, rho: f64
 /// As [`porous_state`], with the temperature (K) of the solid at ρ_s = αρ from the
 /// same lookup (PHYSICS.md §3.5).
 #[inline(always)]
-pub fn porous_state_t<E: EquationOfState>(eos: &E, ea: Option<&EpsAlpha>, rho: f64, e: f64, alpha: f64) -> (f64, f64, f64) {
+pub fn porous_state_t<E: EquationOfState>(eos: &E, ea: Option<&EpsAlpha>, rho: f64, e: f64, alpha: f64, hint: &mut TableHint) -> (f64, f64, f64) {
     match ea {
-        None => eos.pressure_sound_temperature(rho, e),
+        None => eos.pressure_sound_temperature_hinted(rho, e, hint),
         Some(model) => {
-            let (ps, cs, t) = eos.pressure_sound_temperature(alpha * rho, e);
+            let (ps, cs, t) = eos.pressure_sound_temperature_hinted(alpha * rho, e, hint);
             (ps / alpha, cs * model.sound_factor(alpha), t)
+        }
+    }
+}
+
+/// [`porous_state`] with a table search hint (same results).
+#[inline(always)]
+fn porous_state_hinted<E: EquationOfState>(eos: &E, ea: Option<&EpsAlpha>, rho: f64, e: f64, alpha: f64, hint: &mut TableHint) -> (f64, f64) {
+    match ea {
+        None => eos.pressure_sound_hinted(rho, e, hint),
+        Some(model) => {
+            let (ps, cs) = eos.pressure_sound_hinted(alpha * rho, e, hint);
+            (ps / alpha, cs * model.sound_factor(alpha))
         }
     }
 }
