@@ -14,8 +14,7 @@ pub enum Component {
 }
 
 /// The four sides of the domain.
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[derive(serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Boundaries {
     pub x_low: BoundaryKind,
     pub x_high: BoundaryKind,

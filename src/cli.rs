@@ -268,7 +268,10 @@ fn cmd_run(a: RunArgs) -> i32 {
             match (&r.failure, r.signal) {
                 (Some(why), _) if r.stopped_as_asked => {
                     if !a.quiet {
-                        eprintln!("mesoshock: {why}; {line}; continue with --restart {}", r.checkpoint.as_ref().map_or("?".into(), |p| p.display().to_string()));
+                        eprintln!(
+                            "mesoshock: {why}; {line}; continue with --restart {}",
+                            r.checkpoint.as_ref().map_or("?".into(), |p| p.display().to_string())
+                        );
                     }
                     EXIT_OK
                 }

@@ -14,8 +14,7 @@ pub const GHOST: usize = 3;
 const G: isize = GHOST as isize;
 
 /// A uniform 2D Cartesian grid (plane strain, unit depth along z).
-#[derive(Clone, Debug, PartialEq)]
-#[derive(serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Grid {
     /// Cells along x.
     pub nx: usize,

@@ -5,8 +5,7 @@
 use crate::grid::Grid;
 
 /// Fields advanced by the solver (single material).
-#[derive(Clone, Debug)]
-#[derive(serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct State {
     pub grid: Grid,
     /// Model time (s).

@@ -351,7 +351,9 @@ proptest! {
 /// or implausible, with no allocation of the claimed size.
 #[test]
 fn claimed_sizes_are_checked_against_the_file() {
-    let ours_text = |nr: &str, nt: &str| format!("#MSTAB 1\nunits = SI\nn_rho = {nr}\nn_temp = {nt}\nt_ref = 300\nrho_ref = 3000\np_ref = 1e5\nentropy = no\n[rho]\n1 2 3\n");
+    let ours_text = |nr: &str, nt: &str| {
+        format!("#MSTAB 1\nunits = SI\nn_rho = {nr}\nn_temp = {nt}\nt_ref = 300\nrho_ref = 3000\np_ref = 1e5\nentropy = no\n[rho]\n1 2 3\n")
+    };
     let cases = [
         (Reader::Ours, ours_text("100000000", "2")),
         (Reader::Ours, ours_text("100000000", "5")),

@@ -12,14 +12,7 @@ use hdf5_reader::Hdf5File;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-const SETS: [&str; 6] = [
-    "resolution.cppr=2.5",
-    "sample.width=2e-3",
-    "time.end=1.2e-6",
-    "output.png=[]",
-    "output.interval=3e-7",
-    "tracers.sample_every=7",
-];
+const SETS: [&str; 6] = ["resolution.cppr=2.5", "sample.width=2e-3", "time.end=1.2e-6", "output.png=[]", "output.interval=3e-7", "tracers.sample_every=7"];
 
 fn mesoshock(dir: &Path, extra: &[&str]) -> Output {
     let mut c = Command::new(env!("CARGO_BIN_EXE_mesoshock"));

@@ -6,8 +6,7 @@ use serde::de::{self, Deserializer, MapAccess, Visitor};
 use std::fmt;
 
 /// The kinds of boundary the solver knows.
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[derive(serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum BoundaryKind {
     /// Reflecting wall: zero normal velocity, mirrored thermodynamic state.
     FreeSlip,

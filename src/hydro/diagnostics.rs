@@ -8,8 +8,7 @@ use super::kernel::ordered_sum;
 use crate::grid::Grid;
 
 /// Totals at one instant.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-#[derive(serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Totals {
     pub mass: f64,
     pub momentum_x: f64,

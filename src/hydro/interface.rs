@@ -53,8 +53,7 @@ pub fn unit_line_constant(a: f64, b: f64, f: f64) -> f64 {
 
 /// A material's half-plane in cell-local coordinates (x, y) ∈ [0, 1]²:
 /// points with nx·x + ny·y ≤ d.
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[derive(serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct HalfPlane {
     pub nx: f64,
     pub ny: f64,

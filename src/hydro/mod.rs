@@ -33,8 +33,7 @@ use crate::state::State;
 use materials::MaterialState;
 
 /// Sweep direction of the split remap.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[derive(serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Direction {
     X,
     Y,
@@ -110,8 +109,7 @@ impl Workspace {
 }
 
 /// Numerical parameters of the cycle.
-#[derive(Clone, Debug, PartialEq)]
-#[derive(serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Params {
     /// Courant number.
     pub cfl: f64,
@@ -136,8 +134,7 @@ pub struct Params {
 }
 
 /// The stages a cycle can contain, in cycle order.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[derive(serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Stage {
     Eos,
     Viscosity,

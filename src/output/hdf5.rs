@@ -73,8 +73,7 @@ pub struct Provenance {
 
 /// Where on the grid a field lives: cell centres `(ny, nx)` or nodes
 /// (cell corners) `(ny+1, nx+1)`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[derive(serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Centring {
     /// Cell-centred (density, pressure, ...): shape `(ny, nx)`.
     Cell,
@@ -129,8 +128,7 @@ pub struct Snapshot<'a> {
 
 /// Time series of global diagnostics, one entry per sample (all series should
 /// have the same length). Extensive quantities are per unit depth in z.
-#[derive(Default, Clone, Debug)]
-#[derive(serde::Serialize, serde::Deserialize)]
+#[derive(Default, Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct DiagnosticsSeries {
     /// Cycle number of each sample (dimensionless).
     pub cycle: Vec<u64>,
@@ -498,9 +496,8 @@ impl RunWriter {
     /// treated as unknown, so the next write replaces them with the checkpoint's
     /// series. The caller trims the tracer streams.
     pub fn resume(final_path: &Path, x_nodes: &[f64], y_nodes: &[f64], snapshots: Vec<SnapshotEntry>) -> Result<Self, OutputError> {
-        let file_name = final_path
-            .file_name()
-            .ok_or_else(|| OutputError::InvalidPath { path: final_path.to_path_buf(), reason: "the path has no file name".into() })?;
+        let file_name =
+            final_path.file_name().ok_or_else(|| OutputError::InvalidPath { path: final_path.to_path_buf(), reason: "the path has no file name".into() })?;
         let mut partial_name = file_name.to_os_string();
         partial_name.push(".partial");
         let partial_path = final_path.with_file_name(partial_name);

@@ -35,8 +35,7 @@ const ON_CURVE: f64 = 1e-12;
 
 /// Parameters of the ε–α model. Build with [`EpsAlpha::new`] or
 /// [`EpsAlpha::from_porosity`], which validate them.
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[derive(serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EpsAlpha {
     /// Initial distension α_0 = 1/(1 − φ_0) ≥ 1 (iSALE `ALPHA0`; or the porosity φ_0).
     pub alpha0: f64,

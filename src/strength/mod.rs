@@ -58,8 +58,7 @@ pub fn from_von_mises(y_von_mises: f64) -> f64 {
 ///
 /// Field names follow PHYSICS.md §4; the iSALE input names (material file) are given
 /// for each. All strengths are in the √J₂ sense (see the module docs).
-#[derive(Clone, Copy, Debug, PartialEq)]
-#[derive(serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct StrengthParams {
     /// Intact cohesion Y₀: intact strength at zero pressure (Pa). iSALE `YINT0`.
     pub cohesion: f64,

@@ -312,7 +312,15 @@ impl Hand {
              strength = {{ preset = \"matrix\", melt_temperature = 1373.0 }}\n\
              [[materials]]\nname = \"chondrule\"\neos = {{ type = \"table\", table = \"dunite\" }}\nstrength = {{ preset = \"chondrule\" }}\n\
              [initial.background]\nmaterial = \"void\"\n[tracers]\nmethod = \"material\"\n",
-            self.title, self.cells[0], self.cells[1], self.size[0], self.size[1], self.origin[0], self.origin[1], self.end, self.porosity,
+            self.title,
+            self.cells[0],
+            self.cells[1],
+            self.size[0],
+            self.size[1],
+            self.origin[0],
+            self.origin[1],
+            self.end,
+            self.porosity,
             y = self.y_sides
         );
         for r in &self.regions {
@@ -365,7 +373,10 @@ fn lattice(d: &Dims) -> String {
     let nx = cells_over(l_f + l_t + void, h);
     let ny = cells_over(width, h);
     let x0 = -l_f - void;
-    let mut regions = vec![rect([-l_f, 0.0], [-width, 2.0 * width], &state("matrix", phi, [2000.0, 0.0])), rect([0.0, l_t], [-width, 2.0 * width], &state("matrix", phi, [0.0; 2]))];
+    let mut regions = vec![
+        rect([-l_f, 0.0], [-width, 2.0 * width], &state("matrix", phi, [2000.0, 0.0])),
+        rect([0.0, l_t], [-width, 2.0 * width], &state("matrix", phi, [0.0; 2])),
+    ];
     for row in 0..4 {
         let y = (row as f64 + 0.5) * s;
         for col in 0..4 {
@@ -399,7 +410,10 @@ fn cut_sides(d: &Dims) -> String {
     let x_hi = -l_f - void + nx as f64 * h;
     let ny = cells_over(width, h);
     let c = |v: f64| state("chondrule", 0.0, [v, 0.0]);
-    let mut regions = vec![rect([-l_f, 0.0], [-width, 2.0 * width], &state("matrix", phi, [2000.0, 0.0])), rect([0.0, x_hi], [-width, 2.0 * width], &state("matrix", phi, [0.0; 2]))];
+    let mut regions = vec![
+        rect([-l_f, 0.0], [-width, 2.0 * width], &state("matrix", phi, [2000.0, 0.0])),
+        rect([0.0, x_hi], [-width, 2.0 * width], &state("matrix", phi, [0.0; 2])),
+    ];
     for shift in [-width, 0.0, width] {
         regions.push(disk([0.6e-3, shift], 0.3e-3, &c(0.0)));
         regions.push(disk([1.3e-3, 0.2e-3 + shift], 0.35e-3, &c(0.0)));
@@ -613,7 +627,13 @@ fn phase(vf: &[Vec<f64>], n: usize, k: usize) -> f64 {
 /// cycle; the report says how far it got and why it failed, if it did.
 pub fn run_case(case: &Case) -> CaseReport {
     let wall = Instant::now();
-    let mut r = CaseReport { name: case.name.into(), min_dt_ratio: f64::INFINITY, min_density_ratio: f64::INFINITY, min_energy_margin: f64::INFINITY, ..Default::default() };
+    let mut r = CaseReport {
+        name: case.name.into(),
+        min_dt_ratio: f64::INFINITY,
+        min_density_ratio: f64::INFINITY,
+        min_energy_margin: f64::INFINITY,
+        ..Default::default()
+    };
     let sc = match scene(case) {
         Ok(sc) => sc,
         Err(e) => {

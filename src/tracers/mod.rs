@@ -20,8 +20,7 @@ use crate::hydro::materials::{F_EPS, MaterialState};
 use rayon::prelude::*;
 
 /// The tracer set, structure of arrays; index = tracer id.
-#[derive(Clone, Debug)]
-#[derive(serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Tracers {
     pub motion: Motion,
     /// Position (m).

@@ -4,8 +4,7 @@ use crate::grid::Grid;
 use crate::hydro::materials::{F_EPS, MaterialState};
 
 /// Tracer motion method (scene key `tracers.method`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-#[derive(serde::Serialize, serde::Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Motion {
     /// Bilinear interpolation of the time-centred node velocity (PHYSICS.md §6.1).
     Velocity,
