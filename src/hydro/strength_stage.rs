@@ -32,11 +32,7 @@ pub struct StressState {
 impl StressState {
     /// Bytes held by the stress, damage and plastic-strain fields and their scratch.
     pub fn memory_bytes(&self) -> usize {
-        [&self.sxx, &self.syy, &self.sxy, &self.szz, &self.damage, &self.plastic]
-            .iter()
-            .chain(self.tmp.iter().collect::<Vec<_>>().iter())
-            .map(|a| a.capacity() * 8)
-            .sum()
+        [&self.sxx, &self.syy, &self.sxy, &self.szz, &self.damage, &self.plastic].into_iter().chain(self.tmp.iter()).map(|a| a.capacity() * 8).sum()
     }
 
     pub fn new(g: &Grid, params: Vec<Option<StrengthParams>>) -> Self {
