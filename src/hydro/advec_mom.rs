@@ -11,7 +11,7 @@
 //! DeBar 1974; Benson 1992 §4.5), so total energy is conserved by the remap too.
 
 use super::advec_cell::{extents, spans};
-use super::kernel::{mc_slope, par_fill, par_fill2};
+use super::kernel::{mc_slope, par_fill, par_fill3, par_fill4, par_update2};
 use super::{Direction, Workspace};
 use crate::grid::Grid;
 
@@ -41,40 +41,42 @@ pub fn advec_mom(g: &Grid, dir: Direction, ke_fix: bool, rho1: &[f64], e1: &mut 
     });
     let (nf, mpost) = (&ws.node_flux, &ws.node_mass_post);
     let du = d as usize;
-    let (ir, jr) = spans(dir, (0, na), (0, nc));
-    par_fill(g, &mut ws.node_mass_pre, ir, jr, |k, _, _| mpost[k] - nf[k - du] + nf[k]);
+    let (u, v) = (&**xvel, &**yvel);
 
-    for (n, vel) in [xvel, yvel].into_iter().enumerate() {
-        let v = &*vel;
-        let (ir, jr) = spans(dir, (-1, na), (0, nc));
-        par_fill2(g, &mut ws.mom_flux, &mut ws.ke_flux, ir, jr, |k, _, _| {
-            let flux = nf[k];
-            let ki = k as isize;
-            let (dn, up, dw) = if flux >= 0.0 { (ki, ki - d, ki + d) } else { (ki + d, ki + 2 * d, ki) };
-            let (dn, up, dw) = (dn as usize, up as usize, dw as usize);
-            let sigma = if mpost[dn] > 0.0 { (flux.abs() / mpost[dn]).min(1.0) } else { 1.0 };
-            let face = v[dn] + 0.5 * (1.0 - sigma) * mc_slope(v[up], v[dn], v[dw]);
-            (flux * face, 0.5 * flux * face * face)
-        });
-        let (mom, kef, mpre) = (&ws.mom_flux, &ws.ke_flux, &ws.node_mass_pre);
-        let (ir, jr) = spans(dir, (0, na), (0, nc));
-        par_fill2(g, &mut ws.node_new, &mut ws.ke_loss_component, ir, jr, |k, _, _| {
-            if mpost[k] <= 0.0 {
-                return (0.0, 0.0);
-            }
-            let new = (v[k] * mpre[k] + mom[k - du] - mom[k]) / mpost[k];
-            let ke_conservative = 0.5 * mpre[k] * v[k] * v[k] + kef[k - du] - kef[k];
-            (new, ke_conservative - 0.5 * mpost[k] * new * new)
-        });
-        std::mem::swap(vel, &mut ws.node_new);
-        if n == 0 {
-            std::mem::swap(&mut ws.ke_loss, &mut ws.ke_loss_component);
-        } else {
-            for (a, b) in ws.ke_loss.iter_mut().zip(&ws.ke_loss_component) {
-                *a += b;
-            }
+    // Both components' momentum and KE fluxes in one pass.
+    let (ir, jr) = spans(dir, (-1, na), (0, nc));
+    par_fill4(g, &mut ws.mom_flux_u, &mut ws.mom_flux_v, &mut ws.ke_flux_u, &mut ws.ke_flux_v, ir, jr, |k| {
+        let flux = nf[k];
+        let ki = k as isize;
+        let (dn, up, dw) = if flux >= 0.0 { (ki, ki - d, ki + d) } else { (ki + d, ki + 2 * d, ki) };
+        let (dn, up, dw) = (dn as usize, up as usize, dw as usize);
+        let sigma = if mpost[dn] > 0.0 { (flux.abs() / mpost[dn]).min(1.0) } else { 1.0 };
+        let face = |w: &[f64]| w[dn] + 0.5 * (1.0 - sigma) * mc_slope(w[up], w[dn], w[dw]);
+        let (fu, fv) = (face(u), face(v));
+        [flux * fu, flux * fv, 0.5 * flux * fu * fu, 0.5 * flux * fv * fv]
+    });
+
+    // New node velocities, and the KE the remap lost against a conservative
+    // advection of KE with the same face values. The node mass before the sweep
+    // follows from the one after it and the dual-face fluxes.
+    let (mu, mv, ku, kv) = (&ws.mom_flux_u, &ws.mom_flux_v, &ws.ke_flux_u, &ws.ke_flux_v);
+    let (ir, jr) = spans(dir, (0, na), (0, nc));
+    par_fill3(g, &mut ws.node_u, &mut ws.node_v, &mut ws.ke_loss, ir, jr, |k, _, _| {
+        let m_post = mpost[k];
+        if m_post <= 0.0 {
+            return (0.0, 0.0, 0.0);
         }
-    }
+        let m_pre = m_post - nf[k - du] + nf[k];
+        let component = |w: &[f64], mom: &[f64], ke: &[f64]| {
+            let new = (w[k] * m_pre + mom[k - du] - mom[k]) / m_post;
+            let ke_conservative = 0.5 * m_pre * w[k] * w[k] + ke[k - du] - ke[k];
+            (new, ke_conservative - 0.5 * m_post * new * new)
+        };
+        let ((nu, lu), (nv, lv)) = (component(u, mu, ku), component(v, mv, kv));
+        (nu, nv, lu + lv)
+    });
+    std::mem::swap(xvel, &mut ws.node_u);
+    std::mem::swap(yvel, &mut ws.node_v);
     if ke_fix {
         heat_cells(g, &ws.node_mass_post, &ws.ke_loss, e1, &mut ws.heat);
     }
@@ -90,13 +92,10 @@ pub fn advec_mom(g: &Grid, dir: Direction, ke_fix: bool, rho1: &[f64], e1: &mut 
 fn heat_cells(g: &Grid, node_mass: &[f64], loss: &[f64], e1: &mut [f64], heat: &mut [f64]) {
     let s = g.stride();
     let (nx, ny) = (g.nx as isize - 1, g.ny as isize - 1);
-    let e_before = &*e1;
-    crate::hydro::kernel::par_fill(g, heat, (0, nx), (0, ny), |k, _, _| {
-        let e = e_before[k];
+    par_update2(g, e1, heat, (0, nx), (0, ny), |k, e| {
         let per_mass = |n: usize| if node_mass[n] > 0.0 { loss[n] / node_mass[n] } else { 0.0 };
         let de = 0.25 * ((per_mass(k) + per_mass(k + 1)) + (per_mass(k + s) + per_mass(k + s + 1)));
-        if de >= 0.0 || e <= 0.0 { de.max(0.0) } else { de.max(-0.5 * e) }
+        let h = if de >= 0.0 || e <= 0.0 { de.max(0.0) } else { de.max(-0.5 * e) };
+        (e + h, h)
     });
-    let heat = &*heat;
-    crate::hydro::kernel::par_update(g, e1, (0, nx), (0, ny), |k, e| e + heat[k]);
 }

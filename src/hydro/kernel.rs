@@ -10,6 +10,13 @@ pub type Span = (isize, isize);
 
 const G: isize = GHOST as isize;
 
+/// Padded column indices of an inclusive cell range (a half-open range, which the
+/// compiler unrolls and vectorises better than `a..=b`).
+#[inline(always)]
+fn cols(ir: Span) -> std::ops::Range<usize> {
+    (ir.0 + G) as usize..(ir.1 + G + 1) as usize
+}
+
 /// `out[idx] = f(idx, i, j)` over `ir × jr`.
 pub fn par_fill(g: &Grid, out: &mut [f64], ir: Span, jr: Span, f: impl Fn(usize, isize, isize) -> f64 + Sync) {
     let s = g.stride();
@@ -19,8 +26,8 @@ pub fn par_fill(g: &Grid, out: &mut [f64], ir: Span, jr: Span, f: impl Fn(usize,
             return;
         }
         let base = r * s;
-        for i in ir.0..=ir.1 {
-            let k = (i + G) as usize;
+        for k in cols(ir) {
+            let i = k as isize - G;
             row[k] = f(base + k, i, j);
         }
     });
@@ -35,9 +42,63 @@ pub fn par_fill2(g: &Grid, a: &mut [f64], b: &mut [f64], ir: Span, jr: Span, f: 
             return;
         }
         let base = r * s;
-        for i in ir.0..=ir.1 {
-            let k = (i + G) as usize;
+        for k in cols(ir) {
+            let i = k as isize - G;
             let (x, y) = f(base + k, i, j);
+            ra[k] = x;
+            rb[k] = y;
+        }
+    });
+}
+
+/// `(a, b, c)[idx] = f(idx, i, j)` over `ir × jr`, three arrays in one pass (no
+/// allocation, unlike [`par_fill_n`]).
+pub fn par_fill3(g: &Grid, a: &mut [f64], b: &mut [f64], c: &mut [f64], ir: Span, jr: Span, f: impl Fn(usize, isize, isize) -> (f64, f64, f64) + Sync) {
+    let s = g.stride();
+    a.par_chunks_mut(s).zip(b.par_chunks_mut(s)).zip(c.par_chunks_mut(s)).enumerate().for_each(|(r, ((ra, rb), rc))| {
+        let j = Grid::row_of(r);
+        if j < jr.0 || j > jr.1 {
+            return;
+        }
+        let base = r * s;
+        for k in cols(ir) {
+            let i = k as isize - G;
+            let (x, y, z) = f(base + k, i, j);
+            ra[k] = x;
+            rb[k] = y;
+            rc[k] = z;
+        }
+    });
+}
+
+/// As [`par_fill3`], four arrays in one pass.
+#[allow(clippy::too_many_arguments)]
+pub fn par_fill4(g: &Grid, a: &mut [f64], b: &mut [f64], c: &mut [f64], d: &mut [f64], ir: Span, jr: Span, f: impl Fn(usize) -> [f64; 4] + Sync) {
+    let s = g.stride();
+    a.par_chunks_mut(s).zip(b.par_chunks_mut(s)).zip(c.par_chunks_mut(s).zip(d.par_chunks_mut(s))).enumerate().for_each(|(r, ((ra, rb), (rc, rd)))| {
+        let j = Grid::row_of(r);
+        if j < jr.0 || j > jr.1 {
+            return;
+        }
+        let base = r * s;
+        for k in cols(ir) {
+            [ra[k], rb[k], rc[k], rd[k]] = f(base + k);
+        }
+    });
+}
+
+/// `(a[idx], b[idx]) = f(idx, a[idx])` over `ir × jr`: updates `a` in place and
+/// records a second value per cell in the same pass.
+pub fn par_update2(g: &Grid, a: &mut [f64], b: &mut [f64], ir: Span, jr: Span, f: impl Fn(usize, f64) -> (f64, f64) + Sync) {
+    let s = g.stride();
+    a.par_chunks_mut(s).zip(b.par_chunks_mut(s)).enumerate().for_each(|(r, (ra, rb))| {
+        let j = Grid::row_of(r);
+        if j < jr.0 || j > jr.1 {
+            return;
+        }
+        let base = r * s;
+        for k in cols(ir) {
+            let (x, y) = f(base + k, ra[k]);
             ra[k] = x;
             rb[k] = y;
         }
@@ -67,8 +128,7 @@ pub fn par_fill_hinted<const N: usize>(
         }
         let base = r * s;
         let mut hint = crate::eos::table::TableHint::default();
-        for i in ir.0..=ir.1 {
-            let k = (i + G) as usize;
+        for k in cols(ir) {
             let v = f(base + k, &mut hint);
             for n in 0..N {
                 row[n][k] = v[n];
@@ -86,8 +146,7 @@ pub fn par_update(g: &Grid, out: &mut [f64], ir: Span, jr: Span, f: impl Fn(usiz
             return;
         }
         let base = r * s;
-        for i in ir.0..=ir.1 {
-            let k = (i + G) as usize;
+        for k in cols(ir) {
             row[k] = f(base + k, row[k]);
         }
     });
@@ -155,8 +214,8 @@ pub fn par_fill_n<const N: usize>(g: &Grid, outs: [&mut [f64]; N], ir: Span, jr:
             return;
         }
         let base = r * s;
-        for i in ir.0..=ir.1 {
-            let k = (i + G) as usize;
+        for k in cols(ir) {
+            let i = k as isize - G;
             let v = f(base + k, i, j);
             for n in 0..N {
                 row[n][k] = v[n];

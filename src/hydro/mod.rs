@@ -62,22 +62,23 @@ pub struct Workspace {
     pub cell_b: Vec<f64>,
     pub node_flux: Vec<f64>,
     pub node_mass_post: Vec<f64>,
-    pub node_mass_pre: Vec<f64>,
-    pub mom_flux: Vec<f64>,
-    pub node_new: Vec<f64>,
+    pub mom_flux_u: Vec<f64>,
+    pub mom_flux_v: Vec<f64>,
+    pub node_u: Vec<f64>,
+    pub node_v: Vec<f64>,
     pub kh_x: Vec<f64>,
     pub kh_y: Vec<f64>,
     pub hg_work: Vec<f64>,
-    pub ke_flux: Vec<f64>,
+    pub ke_flux_u: Vec<f64>,
+    pub ke_flux_v: Vec<f64>,
     pub ke_loss: Vec<f64>,
-    pub ke_loss_component: Vec<f64>,
     /// Specific heat (J/kg) the DeBar fix added to each cell in the last sweep.
     pub heat: Vec<f64>,
 }
 
 impl Workspace {
     /// Number of padded arrays the workspace holds (for the bytes-per-cell report).
-    pub const ARRAYS: usize = 20;
+    pub const ARRAYS: usize = 21;
 
     pub fn new(g: &Grid, hourglass: bool) -> Self {
         let n = g.len();
@@ -94,15 +95,16 @@ impl Workspace {
             cell_b: z(),
             node_flux: z(),
             node_mass_post: z(),
-            node_mass_pre: z(),
-            mom_flux: z(),
-            node_new: z(),
+            mom_flux_u: z(),
+            mom_flux_v: z(),
+            node_u: z(),
+            node_v: z(),
             kh_x: opt(),
             kh_y: opt(),
             hg_work: opt(),
-            ke_flux: z(),
+            ke_flux_u: z(),
+            ke_flux_v: z(),
             ke_loss: z(),
-            ke_loss_component: z(),
             heat: z(),
         }
     }
