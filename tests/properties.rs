@@ -148,3 +148,42 @@ fn multi_material_box_conserves_mass_and_is_thread_independent() {
         }
     }
 }
+
+/// A state whose sound speed jumps a million-fold (one cell given 1e12 × its energy,
+/// as a failing run might reach) stops with `TimestepCollapse` at the relative floor
+/// 1e-4 × Δt₀ instead of stepping on at ever smaller steps.
+#[test]
+fn a_collapsing_step_stops_at_the_relative_floor() {
+    use mesoshock::hydro::SolverError;
+    let scene = parse_scene(&box_scene(30, 18, false), "box.toml", &[]).unwrap();
+    let mut s = setup::solver(&scene);
+    let first = s.cycle(f64::INFINITY, false).unwrap().dt;
+    assert_eq!(s.first_dt, Some(first), "the first step is the reference");
+    for _ in 0..5 {
+        s.cycle(f64::INFINITY, false).unwrap();
+    }
+    let k = s.state.grid.c(15, 9);
+    s.state.energy0[k] *= 1e12;
+    let err = (0..200).find_map(|_| s.cycle(f64::INFINITY, false).err()).expect("the step collapses");
+    match err {
+        SolverError::TimestepCollapse { dt, floor, first_dt, .. } => {
+            assert_eq!(first_dt, Some(first));
+            assert_eq!(floor, 1e-4 * first, "default time.dt_min_relative = 1e-4");
+            assert!(dt < floor);
+            assert!(err.to_string().contains("dt_min_relative"), "{err}");
+        }
+        other => panic!("expected a time-step collapse, got {other}"),
+    }
+    // Switched off, the absolute floor (1e-30 s) alone applies: the same state steps on.
+    let text = box_scene(30, 18, false).replace("end = 0.15", "end = 0.15\ndt_min_relative = 0.0");
+    let scene = parse_scene(&text, "box.toml", &[]).unwrap();
+    let mut s = setup::solver(&scene);
+    for _ in 0..6 {
+        s.cycle(f64::INFINITY, false).unwrap();
+    }
+    let k = s.state.grid.c(15, 9);
+    s.state.energy0[k] *= 1e12;
+    for _ in 0..3 {
+        s.cycle(f64::INFINITY, false).unwrap();
+    }
+}

@@ -111,6 +111,11 @@ pub struct TimeSpec {
     /// Smallest tolerated time step (s); the run stops with an error below it.
     #[serde(default = "default_dt_floor")]
     pub dt_min: f64,
+    /// Smallest tolerated time step relative to the run's first step: a step below
+    /// `dt_min_relative` × Δt₀ stops the run with an error (a collapsing step is
+    /// a failing state, not something to spin on for hours).
+    #[serde(default = "default_dt_floor_relative")]
+    pub dt_min_relative: f64,
     /// End the run after this many cycles even if `end` is not reached (a normal,
     /// complete end, e.g. for benchmarks; the final state is written).
     pub max_cycles: Option<u64>,
@@ -124,6 +129,9 @@ fn default_growth() -> f64 {
 }
 fn default_dt_floor() -> f64 {
     1e-30
+}
+fn default_dt_floor_relative() -> f64 {
+    1e-4
 }
 
 /// Numerical parameters of the hydro scheme (PHYSICS.md §1.4).

@@ -272,6 +272,8 @@ pub struct MesoTimeSpec {
     pub dt_max: Option<f64>,
     #[serde(default = "super::default_dt_floor")]
     pub dt_min: f64,
+    #[serde(default = "super::default_dt_floor_relative")]
+    pub dt_min_relative: f64,
     pub max_cycles: Option<u64>,
 }
 
@@ -288,6 +290,7 @@ impl Default for MesoTimeSpec {
             dt_initial: None,
             dt_max: None,
             dt_min: super::default_dt_floor(),
+            dt_min_relative: super::default_dt_floor_relative(),
             max_cycles: None,
         }
     }
@@ -595,7 +598,16 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
         base_dir: base_dir.to_path_buf(),
         title: if spec.title.is_empty() { format!("Planar impact at {v} m/s, A_mi = {a_mi}, φ_mi = {}", m.porosity) } else { spec.title.clone() },
         grid: GridSpec { cells: [nx, ny], size: [x_hi - x_lo, width], origin: [x_lo, 0.0] },
-        time: TimeSpec { end: end_time, cfl: t.cfl, growth: t.growth, dt_initial: t.dt_initial, dt_max: t.dt_max, dt_min: t.dt_min, max_cycles: t.max_cycles },
+        time: TimeSpec {
+            end: end_time,
+            cfl: t.cfl,
+            growth: t.growth,
+            dt_initial: t.dt_initial,
+            dt_max: t.dt_max,
+            dt_min: t.dt_min,
+            dt_min_relative: t.dt_min_relative,
+            max_cycles: t.max_cycles,
+        },
         numerics: spec.numerics.clone(),
         boundary: Boundaries {
             x_low: BoundarySpec(BoundaryKind::Outflow),

@@ -55,6 +55,12 @@ pub fn validate(s: &Scene) -> Check {
         positive("time.dt_max", v)?;
     }
     non_negative("time.dt_min", t.dt_min)?;
+    if !(t.dt_min_relative >= 0.0 && t.dt_min_relative < 1.0) {
+        return fail(
+            "time.dt_min_relative",
+            format!("value {} must be in [0, 1): a fraction of the first time step (0 switches the relative floor off)", t.dt_min_relative),
+        );
+    }
 
     let n = &s.numerics;
     non_negative("numerics.viscosity_linear", n.viscosity_linear)?;

@@ -123,6 +123,9 @@ pub struct Params {
     pub dt_max: f64,
     /// Time step floor (s): below it the run stops with an error.
     pub dt_min: f64,
+    /// Time step floor relative to the first step the run took.
+    #[serde(default)]
+    pub dt_min_relative: f64,
     /// Linear viscosity coefficient c1.
     pub viscosity_linear: f64,
     /// Quadratic viscosity coefficient c2.
@@ -226,7 +229,7 @@ pub fn stage_list(params: &Params, mats: Option<&MaterialState>) -> Vec<Stage> {
 #[derive(Debug, Clone, PartialEq)]
 pub enum SolverError {
     /// The time step fell below the floor (s), at the named cell.
-    TimestepCollapse { dt: f64, floor: f64, cell: (isize, isize), time: f64, cycle: u64 },
+    TimestepCollapse { dt: f64, floor: f64, first_dt: Option<f64>, cell: (isize, isize), time: f64, cycle: u64 },
     /// A non-finite state was found (NaN or infinity) near the named cell.
     NonFinite { cell: (isize, isize), time: f64, cycle: u64 },
 }
@@ -234,8 +237,9 @@ pub enum SolverError {
 impl std::fmt::Display for SolverError {
     fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
         match self {
-            SolverError::TimestepCollapse { dt, floor, cell, time, cycle } => {
-                write!(f, "time step {dt:.3e} s fell below the floor time.dt_min = {floor:.3e} s at cell {cell:?} (cycle {cycle}, t = {time:.6e} s)")
+            SolverError::TimestepCollapse { dt, floor, first_dt, cell, time, cycle } => {
+                let first = first_dt.map_or(String::new(), |d| format!(", the larger of time.dt_min and time.dt_min_relative × the first step {d:.3e} s"));
+                write!(f, "time step {dt:.3e} s fell below the floor {floor:.3e} s{first} at cell {cell:?} (cycle {cycle}, t = {time:.6e} s)")
             }
             SolverError::NonFinite { cell, time, cycle } => {
                 write!(f, "non-finite state (NaN or infinity) at cell {cell:?} (cycle {cycle}, t = {time:.6e} s)")
@@ -283,6 +287,9 @@ pub struct Solver {
     /// since the start (negative for inflow), so that a mass balance can tell
     /// outflow from drift.
     pub mass_outflow: f64,
+    /// The first time step the run took (s), the reference of the relative floor.
+    #[serde(default)]
+    pub first_dt: Option<f64>,
 }
 
 impl Solver {
@@ -304,7 +311,21 @@ impl Solver {
         bc.enforce_walls(&g, &mut state.xvel0, &mut state.yvel0);
         bc.fill_nodes(&g, &mut state.xvel0, Component::X);
         bc.fill_nodes(&g, &mut state.yvel0, Component::Y);
-        Self { state, ws, eos, materials, bc, params, tracers: None, stages, eos_seconds: 0.0, eos_fresh: false, cycle_seconds: 0.0, mass_outflow: 0.0 }
+        Self {
+            state,
+            ws,
+            eos,
+            materials,
+            bc,
+            params,
+            tracers: None,
+            stages,
+            eos_seconds: 0.0,
+            eos_fresh: false,
+            cycle_seconds: 0.0,
+            mass_outflow: 0.0,
+            first_dt: None,
+        }
     }
 
     /// Bytes held by the solver's fields, workspace, per-material state and tracers
@@ -441,6 +462,12 @@ impl Solver {
         }
     }
 
+    /// The smallest time step the run tolerates (s): `dt_min`, or the relative
+    /// floor once the first step is known, whichever is larger.
+    pub fn dt_floor(&self) -> f64 {
+        self.first_dt.map_or(self.params.dt_min, |d| self.params.dt_min.max(self.params.dt_min_relative * d))
+    }
+
     /// Advances one cycle, not past `t_stop`. `diagnose` asks for the remap's
     /// kinetic-energy loss this cycle.
     pub fn cycle(&mut self, t_stop: f64, diagnose: bool) -> Result<CycleInfo, SolverError> {
@@ -459,8 +486,13 @@ impl Solver {
         if !dt.is_finite() {
             return Err(SolverError::NonFinite { cell, time: self.state.time, cycle: self.state.cycle });
         }
-        if dt < self.params.dt_min && dt < t_stop - self.state.time {
-            return Err(SolverError::TimestepCollapse { dt, floor: self.params.dt_min, cell, time: self.state.time, cycle: self.state.cycle });
+        if self.first_dt.is_none() {
+            // The reference of the relative floor: the first step, unclipped by t_stop.
+            self.first_dt = Some(self.choose_dt(limit, f64::INFINITY));
+        }
+        let floor = self.dt_floor();
+        if dt < floor && dt < t_stop - self.state.time {
+            return Err(SolverError::TimestepCollapse { dt, floor, first_dt: self.first_dt, cell, time: self.state.time, cycle: self.state.cycle });
         }
         if let Some(m) = self.materials.as_mut() {
             if let Some(mut st) = m.stress.take() {

@@ -49,6 +49,7 @@ pub fn params(scene: &Scene) -> Params {
         dt_initial: t.dt_initial,
         dt_max: t.dt_max.unwrap_or(t.end),
         dt_min: t.dt_min,
+        dt_min_relative: t.dt_min_relative,
         viscosity_linear: n.viscosity_linear,
         viscosity_quadratic: n.viscosity_quadratic,
         hourglass: n.hourglass,
