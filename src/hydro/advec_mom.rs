@@ -11,7 +11,7 @@
 //! DeBar 1974; Benson 1992 §4.5), so total energy is conserved by the remap too.
 
 use super::advec_cell::{extents, spans};
-use super::kernel::{mc_slope, par_fill, par_fill3, par_fill4, par_update2};
+use super::kernel::{REMAINDER_CANCELLATION, mc_slope, par_fill, par_fill3, par_fill4, par_update2, remapped_specific};
 use super::{Direction, Workspace};
 use crate::grid::Grid;
 
@@ -67,10 +67,18 @@ pub fn advec_mom(g: &Grid, dir: Direction, ke_fix: bool, rho1: &[f64], e1: &mut 
             return (0.0, 0.0, 0.0);
         }
         let m_pre = m_post - nf[k - du] + nf[k];
+        let (low, high) = (nf[k - du], nf[k]);
         let component = |w: &[f64], mom: &[f64], ke: &[f64]| {
-            let new = (w[k] * m_pre + mom[k - du] - mom[k]) / m_post;
-            let ke_conservative = 0.5 * m_pre * w[k] * w[k] + ke[k - du] - ke[k];
-            (new, ke_conservative - 0.5 * m_post * new * new)
+            let content = w[k] * m_pre + mom[k - du] - mom[k];
+            match remapped_specific(w[k], m_pre, (low, mom[k - du]), (high, mom[k]), m_post, content) {
+                Some(new) if m_post >= REMAINDER_CANCELLATION * (m_pre + low.max(0.0) + (-high).max(0.0)) => {
+                    let ke_conservative = 0.5 * m_pre * w[k] * w[k] + ke[k - du] - ke[k];
+                    (new, ke_conservative - 0.5 * m_post * new * new)
+                }
+                // A vanishing node mass: no KE balance to return as heat (it would be
+                // round-off divided by that mass in `heat_cells`).
+                new => (new.unwrap_or(w[k]), 0.0),
+            }
         };
         let ((nu, lu), (nv, lv)) = (component(u, mu, ku), component(v, mv, kv));
         (nu, nv, lu + lv)
