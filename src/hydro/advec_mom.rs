@@ -81,13 +81,28 @@ pub fn advec_mom(g: &Grid, dir: Direction, ke_fix: bool, rho1: &[f64], e1: &mut 
             }
         };
         let ((nu, lu), (nv, lv)) = (component(u, mu, ku), component(v, mv, kv));
-        (nu, nv, lu + lv)
+        (nu, nv, (lu + lv).min(mixing_bound(k, du, m_post, (u[k], v[k]), (nu, nv), nf, mu, mv)))
     });
     std::mem::swap(xvel, &mut ws.node_u);
     std::mem::swap(yvel, &mut ws.node_v);
     if ke_fix {
         heat_cells(g, &ws.node_mass_post, &ws.ke_loss, e1, &mut ws.heat);
     }
+}
+
+/// The most kinetic energy (J/m) that mixing can dissipate at a node: merging masses
+/// m₁, m₂ of velocities differing by Δv loses m₁m₂/(2(m₁+m₂))·Δv² ≤ ¼·M·Δv², M the
+/// mass that remains; here ½·M·Δv² with Δv the largest difference between the
+/// node's old velocity and its new one or a dual-face velocity. A larger "loss" is
+/// not dissipation but the cancellation of large through-fluxes at a node that is
+/// nearly emptied; returned as heat it gave 10⁶ J/kg to a spall sliver (stability
+/// case separation). The excess is not returned and shows in the energy drift.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn mixing_bound(k: usize, du: usize, m_post: f64, old: (f64, f64), new: (f64, f64), nf: &[f64], mu: &[f64], mv: &[f64]) -> f64 {
+    let gap = |a: (f64, f64)| (a.0 - old.0) * (a.0 - old.0) + (a.1 - old.1) * (a.1 - old.1);
+    let face = |f: usize| if nf[f] != 0.0 { gap((mu[f] / nf[f], mv[f] / nf[f])) } else { 0.0 };
+    0.5 * m_post * gap(new).max(face(k - du)).max(face(k))
 }
 
 /// Shares each node's KE loss (J/m) among its four cells in proportion to their
