@@ -180,3 +180,48 @@ fn the_command_prints_the_table_and_refuses_unknown_cases() {
     let list = Command::new(bin).args(["study", "stability", "--list"]).output().unwrap();
     assert_eq!(String::from_utf8_lossy(&list.stdout).lines().count(), stability::cases(Size::Full).len());
 }
+
+/// A chondrule sliver far below its table's density range (10⁻⁴ kg/m³ against the
+/// first node's 10⁻³) is removed as debris after the next remap, and the mass it
+/// carried is booked so the balance M(t) − M(0) + outflow + debris closes to round-off.
+#[test]
+fn debris_below_the_table_is_removed_and_booked() {
+    let c = case("slivers");
+    let mut s = mesoshock::setup::solver(&stability::scene(&c).unwrap());
+    let g = s.state.grid.clone();
+    let vol = g.cell_volume();
+    let m0 = s.totals().mass;
+    let (matrix, chondrule) = (0, 1);
+    let k = {
+        let m = s.materials.as_ref().unwrap();
+        (0..g.ny as isize).flat_map(|j| (0..g.nx as isize).map(move |i| (i, j))).map(|(i, j)| g.c(i, j)).find(|&k| m.vf0[matrix][k] == 1.0).expect("a pure matrix cell")
+    };
+    let sliver_mass = {
+        let m = s.materials.as_mut().unwrap();
+        m.vf0[matrix][k] -= 1e-6;
+        m.vf0[chondrule][k] = 1e-6;
+        m.rho0[chondrule][k] = 1e-4;
+        m.e0[chondrule][k] = 1e6;
+        let mass = m.vf0[matrix][k] * m.rho0[matrix][k] + 1e-6 * 1e-4;
+        let energy = m.vf0[matrix][k] * m.rho0[matrix][k] * m.e0[matrix][k] + 1e-6 * 1e-4 * 1e6;
+        s.state.density0[k] = mass;
+        s.state.energy0[k] = energy / mass;
+        1e-6 * 1e-4 * vol
+    };
+    s.eos_fresh = false;
+    let m_start = s.totals().mass;
+    assert!((m_start - m0 - (sliver_mass - 1e-6 * s.materials.as_ref().unwrap().rho0[matrix][k] * vol)).abs() < 1e-12 * m0);
+    s.cycle(f64::INFINITY, false).unwrap();
+    let m = s.materials.as_ref().unwrap();
+    assert!(s.debris.count >= 1, "the sliver is removed");
+    assert!((s.debris.mass / sliver_mass - 1.0).abs() < 1e-9, "debris {:e} vs sliver {sliver_mass:e}", s.debris.mass);
+    let rho1 = 1e-3;
+    for j in 0..g.ny as isize {
+        for i in 0..g.nx as isize {
+            let kk = g.c(i, j);
+            assert!(m.vf0[chondrule][kk] == 0.0 || m.rho0[chondrule][kk] >= rho1, "chondrule at {} kg/m³ left in ({i}, {j})", m.rho0[chondrule][kk]);
+        }
+    }
+    let balance = (s.totals().mass - m_start + s.mass_outflow + s.debris.mass) / m_start;
+    assert!(balance.abs() < 1e-14, "mass balance {balance:e}");
+}
