@@ -194,7 +194,11 @@ fn debris_below_the_table_is_removed_and_booked() {
     let (matrix, chondrule) = (0, 1);
     let k = {
         let m = s.materials.as_ref().unwrap();
-        (0..g.ny as isize).flat_map(|j| (0..g.nx as isize).map(move |i| (i, j))).map(|(i, j)| g.c(i, j)).find(|&k| m.vf0[matrix][k] == 1.0).expect("a pure matrix cell")
+        (0..g.ny as isize)
+            .flat_map(|j| (0..g.nx as isize).map(move |i| (i, j)))
+            .map(|(i, j)| g.c(i, j))
+            .find(|&k| m.vf0[matrix][k] == 1.0)
+            .expect("a pure matrix cell")
     };
     let sliver_mass = {
         let m = s.materials.as_mut().unwrap();

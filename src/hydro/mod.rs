@@ -414,7 +414,7 @@ impl Solver {
                 );
             }
         }
-        timestep::cfl_limit(g, p.cfl, p.viscosity_linear, p.viscosity_quadratic, &s.soundspeed, &s.xvel0, &s.yvel0)
+        timestep::cfl_limit(g, p.cfl, p.viscosity_linear, p.viscosity_quadratic, &s.density0, &s.soundspeed, &s.xvel0, &s.yvel0)
     }
 
     /// Per-material level-0 EOS (P, c and, when read, T) and the cell's partial
