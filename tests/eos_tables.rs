@@ -379,34 +379,6 @@ fn clamps_are_counted_across_threads() {
     assert_eq!(st.t, t.data().temp[59]);
 }
 
-/// Below the first density node the pressure takes the dilute limit P(ρ, e) =
-/// P(ρ₁, e)·ρ/ρ₁ (T and c of the ρ₁ isochore), continuous at ρ₁, counted as a clamp,
-/// and `energy_from_pressure` inverts it as on the ρ₁ isochore.
-#[test]
-fn below_the_first_density_node_pressure_is_dilute() {
-    let t = TableEos::from_file(&data(MANEOS_DUNITE)).unwrap();
-    let rho1 = t.data().rho[0];
-    for e in [2e5, 1e6, 1e7, 1e8] {
-        let at = t.state(rho1, e);
-        assert!(at.p > 0.0, "gas pressure on the first isochore at e = {e}");
-        for scale in [0.5, 1e-2, 1e-6] {
-            let below = t.state(scale * rho1, e);
-            assert!((below.p / (scale * at.p) - 1.0).abs() < 1e-12, "P({scale}·ρ₁, {e}) = {} vs {}", below.p, scale * at.p);
-            assert_eq!((below.t, below.c), (at.t, at.c));
-            let (p, c) = t.pressure_sound(scale * rho1, e);
-            assert_eq!((p, c), (below.p, below.c));
-            // the inversion below ρ₁ is that of the ρ₁ isochore at the scaled pressure
-            let (back, back1) = (t.energy_from_pressure(scale * rho1, below.p), t.energy_from_pressure(rho1, at.p));
-            assert!((back / back1 - 1.0).abs() < 1e-12, "e back {back} vs {back1}");
-        }
-        // continuous from above: just above ρ₁ the table's own bilinear value
-        let above = t.state(rho1 * (1.0 + 1e-9), e);
-        assert!((above.p / at.p - 1.0).abs() < 1e-6);
-    }
-    assert!(t.clamps().rho_low > 0);
-    assert_eq!(t.state(0.0, 1e6).p, 0.0);
-}
-
 #[test]
 fn trait_and_reference_state() {
     let t = TableEos::from_file(&data(ISALE_DUNITE)).unwrap();

@@ -34,12 +34,8 @@
 //!
 //! # Outside the table (clamps: counted, never silent)
 //!
-//! * ρ below the first density node ρ₁: the isochore of ρ₁ gives T and c at the same
-//!   e, and the pressure takes the dilute (ideal-gas) limit P ∝ ρ at fixed e,
-//!   P(ρ, e) = P(ρ₁, e)·ρ/ρ₁; counted as `rho_low`. (Taking P(ρ₁, e) itself gave a
-//!   chondrule sliver expanded to 5·10⁻⁵ kg/m³ twenty times its pressure, P/ρ = 13 e,
-//!   and one step of expansion work drove it to −4.7·10⁷ J/kg.)
-//! * ρ above the last node: the last node density is used; counted as `rho_high`.
+//! * ρ below the first (above the last) density node: the nearest node density is
+//!   used; counted as `rho_low` (`rho_high`).
 //! * e below every energy of the interpolated isochore: T is the temperature of the
 //!   lowest energy on it (the lowest T node when the isochore is monotone); counted as
 //!   `e_low`. e above the energy at the highest T node: T = highest T node; `e_high`.
@@ -648,13 +644,6 @@ impl TableEos {
         (k, w, Clamp::None)
     }
 
-    /// The pressure at `rho` from the pressure `p` of the first isochore when `rho` lies
-    /// below it (`clamp` Low): the dilute limit P ∝ ρ at fixed e (module docs).
-    #[inline(always)]
-    fn dilute(&self, p: f64, rho: f64, clamp: Clamp) -> f64 {
-        if clamp == Clamp::Low { p * (rho.max(0.0) / self.inner.data.rho[0]) } else { p }
-    }
-
     /// Energy of the isochore interpolated at weight `w` in ρ interval `k`, T node `j`.
     #[inline(always)]
     fn row_e(&self, k: usize, w: f64, j: usize) -> f64 {
@@ -747,8 +736,7 @@ impl TableEos {
         let (j, wt, ct) = Self::locate(&self.inner.data.temp, t);
         self.count_rho(cr);
         self.count_e(ct);
-        let (p, e, c) = self.bilinear(k, w, j, wt);
-        (self.dilute(p, rho, cr), e, c)
+        self.bilinear(k, w, j, wt)
     }
 
     /// Pressure, floored sound speed and temperature at (ρ, e), inverting T once.
@@ -762,7 +750,7 @@ impl TableEos {
         self.count_rho(cr);
         self.count_e(ce);
         let (p, _, c) = self.bilinear(k, w, j, wt);
-        TableState { p: self.dilute(p, rho, cr), c: if c > self.c_min { c } else { self.c_min }, t: self.temp_at(j, wt) }
+        TableState { p, c: if c > self.c_min { c } else { self.c_min }, t: self.temp_at(j, wt) }
     }
 
     /// As [`TableEos::state`], starting from the cell of the previous lookup kept in
@@ -798,7 +786,7 @@ impl TableEos {
         self.count_e(ce);
         *hint = TableHint { k: k as u32, j: j as u32 };
         let (p, _, c) = self.bilinear(k, w, j, wt);
-        TableState { p: self.dilute(p, rho, cr), c: if c > self.c_min { c } else { self.c_min }, t: self.temp_at(j, wt) }
+        TableState { p, c: if c > self.c_min { c } else { self.c_min }, t: self.temp_at(j, wt) }
     }
 
     /// Temperature (K) at (ρ, e): see the module documentation for the inversion rule.
@@ -1067,8 +1055,6 @@ impl EquationOfState for TableEos {
             return f64::NAN;
         }
         let (k, w, cr) = Self::locate(&self.inner.data.rho, rho);
-        // Below the first node the table's pressure at ρ₁ is P·ρ₁/ρ (dilute limit).
-        let p = if cr == Clamp::Low && rho > 0.0 { p * self.inner.data.rho[0] / rho } else { p };
         let (j, wt, cp) = self.t_from_pressure(k, w, p);
         self.count_rho(cr);
         self.count_e(cp);

@@ -8,7 +8,7 @@
 //! the second ends at V, the fixed cell. Mass fluxes are antisymmetric face values,
 //! so mass is conserved to round-off.
 
-use super::kernel::{Span, par_fill, par_fill2, remapped_specific, superbee_slope};
+use super::kernel::{Span, par_fill, par_fill2, superbee_slope};
 use super::{Direction, Workspace};
 use crate::grid::{GHOST, Grid};
 
@@ -97,8 +97,7 @@ pub fn advec_cell(g: &Grid, dir: Direction, first: bool, rho1: &mut Vec<f64>, e1
     par_fill2(g, &mut ws.cell_a, &mut ws.cell_b, ir, jr, |k, _, _| {
         let pre_mass = rho[k] * pre[k];
         let post_mass = pre_mass + mf[k] - mf[k + du];
-        let content = e[k] * pre_mass + ef[k] - ef[k + du];
-        let post_energy = remapped_specific(e[k], pre_mass, (mf[k], ef[k]), (mf[k + du], ef[k + du]), post_mass, content).unwrap_or(e[k]);
+        let post_energy = (e[k] * pre_mass + ef[k] - ef[k + du]) / post_mass;
         (post_mass / post[k], post_energy)
     });
     std::mem::swap(rho1, &mut ws.cell_a);

@@ -8,7 +8,7 @@
 
 use super::advec_cell::{donor_cells, extents, spans, sweep_volumes};
 use super::interface::{HalfPlane, youngs_normal};
-use super::kernel::{par_fill, par_fill_n, remapped_specific, superbee_slope};
+use super::kernel::{par_fill, par_fill_n, superbee_slope};
 use super::materials::{F_EPS, MaterialState};
 use super::{Direction, Workspace};
 use crate::grid::{GHOST, Grid};
@@ -251,8 +251,7 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
                 if v <= 0.0 || mass <= 0.0 {
                     return [0.0, rho[k], e[k]];
                 }
-                let e_new = remapped_specific(e[k], m_pre, (fm[k], fe[k]), (fm[k + du], fe[k + du]), mass, en).unwrap_or(e[k]);
-                [v / post[k], mass / v, e_new]
+                [v / post[k], mass / v, en / mass]
             });
         }
         std::mem::swap(&mut mats.vf1[m], t0);

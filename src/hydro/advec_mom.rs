@@ -11,7 +11,7 @@
 //! DeBar 1974; Benson 1992 §4.5), so total energy is conserved by the remap too.
 
 use super::advec_cell::{extents, spans};
-use super::kernel::{REMAINDER_CANCELLATION, mc_slope, par_fill, par_fill3, par_fill4, par_update2, remapped_specific};
+use super::kernel::{mc_slope, par_fill, par_fill3, par_fill4, par_update2};
 use super::{Direction, Workspace};
 use crate::grid::Grid;
 
@@ -67,42 +67,19 @@ pub fn advec_mom(g: &Grid, dir: Direction, ke_fix: bool, rho1: &[f64], e1: &mut 
             return (0.0, 0.0, 0.0);
         }
         let m_pre = m_post - nf[k - du] + nf[k];
-        let (low, high) = (nf[k - du], nf[k]);
         let component = |w: &[f64], mom: &[f64], ke: &[f64]| {
-            let content = w[k] * m_pre + mom[k - du] - mom[k];
-            match remapped_specific(w[k], m_pre, (low, mom[k - du]), (high, mom[k]), m_post, content) {
-                Some(new) if m_post >= REMAINDER_CANCELLATION * (m_pre + low.max(0.0) + (-high).max(0.0)) => {
-                    let ke_conservative = 0.5 * m_pre * w[k] * w[k] + ke[k - du] - ke[k];
-                    (new, ke_conservative - 0.5 * m_post * new * new)
-                }
-                // A vanishing node mass: no KE balance to return as heat (it would be
-                // round-off divided by that mass in `heat_cells`).
-                new => (new.unwrap_or(w[k]), 0.0),
-            }
+            let new = (w[k] * m_pre + mom[k - du] - mom[k]) / m_post;
+            let ke_conservative = 0.5 * m_pre * w[k] * w[k] + ke[k - du] - ke[k];
+            (new, ke_conservative - 0.5 * m_post * new * new)
         };
         let ((nu, lu), (nv, lv)) = (component(u, mu, ku), component(v, mv, kv));
-        (nu, nv, (lu + lv).min(mixing_bound(k, du, m_post, (u[k], v[k]), (nu, nv), nf, mu, mv)))
+        (nu, nv, lu + lv)
     });
     std::mem::swap(xvel, &mut ws.node_u);
     std::mem::swap(yvel, &mut ws.node_v);
     if ke_fix {
         heat_cells(g, &ws.node_mass_post, &ws.ke_loss, e1, &mut ws.heat);
     }
-}
-
-/// The most kinetic energy (J/m) that mixing can dissipate at a node: merging masses
-/// m₁, m₂ of velocities differing by Δv loses m₁m₂/(2(m₁+m₂))·Δv² ≤ ¼·M·Δv², M the
-/// mass that remains; here ½·M·Δv² with Δv the largest difference between the
-/// node's old velocity and its new one or a dual-face velocity. A larger "loss" is
-/// not dissipation but the cancellation of large through-fluxes at a node that is
-/// nearly emptied; returned as heat it gave 10⁶ J/kg to a spall sliver (stability
-/// case separation). The excess is not returned and shows in the energy drift.
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn mixing_bound(k: usize, du: usize, m_post: f64, old: (f64, f64), new: (f64, f64), nf: &[f64], mu: &[f64], mv: &[f64]) -> f64 {
-    let gap = |a: (f64, f64)| (a.0 - old.0) * (a.0 - old.0) + (a.1 - old.1) * (a.1 - old.1);
-    let face = |f: usize| if nf[f] != 0.0 { gap((mu[f] / nf[f], mv[f] / nf[f])) } else { 0.0 };
-    0.5 * m_post * gap(new).max(face(k - du)).max(face(k))
 }
 
 /// Shares each node's KE loss (J/m) among its four cells in proportion to their

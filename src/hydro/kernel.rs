@@ -177,32 +177,6 @@ pub fn ordered_sum<const N: usize>(g: &Grid, ir: Span, jr: Span, f: impl Fn(usiz
     total
 }
 
-/// Below this fraction of the mass that was in a cell (or node) or entered it in a
-/// sweep, the mass left after the sweep is a difference of nearly equal numbers:
-/// its specific quantities (energy, velocity) computed as content/mass would carry
-/// the round-off of the whole through-mass, ε·M_through/M, amplified without bound.
-pub const REMAINDER_CANCELLATION: f64 = 1e-6;
-
-/// A specific quantity (per unit mass: energy, a velocity component) after a
-/// donor-cell sweep, for a cell or node holding `m_pre` of mass at value `q_pre`
-/// and face fluxes `low` and `high` of (mass, quantity), positive along the sweep.
-/// Normally the conservative `content / mass`; when the remaining `mass` is below
-/// [`REMAINDER_CANCELLATION`] of the mass present or entering, that quotient is
-/// round-off, and the remainder takes the mass-weighted mean of what was present and
-/// what entered: a convex combination, bounded by the values it came from. The
-/// content this changes is at most that fraction of the through-flow's, and shows
-/// in the reported energy and momentum drift.
-#[inline(always)]
-pub fn remapped_specific(q_pre: f64, m_pre: f64, low: (f64, f64), high: (f64, f64), mass: f64, content: f64) -> Option<f64> {
-    let m_in = low.0.max(0.0) + (-high.0).max(0.0);
-    let through = m_pre + m_in;
-    if mass >= REMAINDER_CANCELLATION * through {
-        return Some(content / mass);
-    }
-    let q_in = if low.0 > 0.0 { low.1 } else { 0.0 } - if high.0 < 0.0 { high.1 } else { 0.0 };
-    if through > 0.0 { Some((q_pre * m_pre + q_in) / through) } else { None }
-}
-
 /// Monotonised-central limited slope (van Leer 1977) of a donor value between its
 /// upwind and downwind neighbours, in units of one cell difference.
 #[inline(always)]

@@ -18,7 +18,7 @@
 //! volume it gives up becomes void (SALEc `calculate_state_correct`). This is how
 //! spall and free surfaces open space in the grid.
 
-use super::kernel::{par_fill, par_fill_hinted, par_fill_n, par_fill2, par_update};
+use super::kernel::{par_fill_hinted, par_fill_n, par_fill2};
 use crate::eos::table::TableHint;
 use crate::eos::{Eos, EquationOfState};
 use crate::grid::Grid;
@@ -285,110 +285,6 @@ impl MaterialState {
         }
     }
 
-    /// Gives the materials of each cell the DeBar heat `heat` (J/kg of the cell's
-    /// mass, from `advec_mom`) and sets the cell's mean energy `e_cell` from theirs.
-    /// A gain is the same specific heat for every material. A loss is taken from each
-    /// material in proportion to its energy above its EOS's lowest energy, at most half
-    /// of it: taking the same specific heat from all (limited by the cell's mean
-    /// energy) drove a cold chondrule sliver in a hot matrix cell to −4.3·10⁵ J/kg,
-    /// below its cold curve (stability case serpentine-v6). Σ m Δe = M·heat unless
-    /// that limit binds; the remainder shows in the reported energy drift.
-    pub fn share_remap_heat(&mut self, g: &Grid, heat: &[f64], e_cell: &mut [f64]) {
-        let floors: Vec<f64> = self.eos.iter().map(lowest_energy).collect();
-        let (vf, rho) = (&self.vf1, &self.rho1);
-        let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
-        // Per cell: the fraction r of each material's energy above its floor that a
-        // loss takes (r ≤ 0), from the cell's mass and available energy.
-        let [ratio, ..] = &mut self.tmp;
-        {
-            let e = &self.e1;
-            par_fill(g, ratio, all.0, all.1, |k, _, _| {
-                let h = heat[k];
-                if h >= 0.0 {
-                    return 0.0;
-                }
-                let (mut mass, mut available) = (0.0, 0.0);
-                for n in 0..vf.len() {
-                    if vf[n][k] > 0.0 {
-                        let mn = vf[n][k] * rho[n][k];
-                        mass += mn;
-                        available += mn * (e[n][k] - floors[n]).max(0.0);
-                    }
-                }
-                if available > 0.0 { (h * mass).max(-0.5 * available) / available } else { 0.0 }
-            });
-        }
-        let ratio = &*ratio;
-        for n in 0..self.e1.len() {
-            let (f, floor) = (&vf[n], floors[n]);
-            par_update(g, &mut self.e1[n], all.0, all.1, |k, e| {
-                if f[k] <= 0.0 {
-                    e
-                } else if heat[k] >= 0.0 {
-                    e + heat[k]
-                } else {
-                    e + ratio[k] * (e - floor).max(0.0)
-                }
-            });
-        }
-        let e = &self.e1;
-        par_update(g, e_cell, all.0, all.1, |k, old| {
-            let (mut mass, mut energy) = (0.0, 0.0);
-            for n in 0..vf.len() {
-                let mn = vf[n][k] * rho[n][k];
-                mass += mn;
-                energy += mn * e[n][k];
-            }
-            if mass > 0.0 { energy / mass } else { old }
-        });
-    }
-
-    /// Removes, on level `1`, every material whose (solid) density fell below the
-    /// lowest density its EOS table describes (ρ₁, 10⁻³ kg/m³ for the generated
-    /// ANEOS tables): matter a million times more dilute than gas at the surface,
-    /// which only a remap of a vanishing remainder produces (a chondrule at
-    /// 2·10⁻⁷ kg/m³ filling 5·10⁻⁴ of a spall cell, whose content/mass quotient gave
-    /// it −6·10⁶ J/kg; stability case v6). Its volume becomes void; the cell's means
-    /// are recomputed. Returns what was removed, which the solver books like the
-    /// boundary outflow so the mass balance still closes. Analytic EOSs remove nothing.
-    pub fn remove_debris(&mut self, g: &Grid, rho_cell: &mut [f64], e_cell: &mut [f64]) -> Debris {
-        let floors: Vec<f64> = self.eos.iter().map(lowest_density).collect();
-        let mut out = Debris::default();
-        if floors.iter().all(|&f| f <= 0.0) {
-            return out;
-        }
-        let vol = g.cell_volume();
-        for j in 0..g.ny as isize {
-            for i in 0..g.nx as isize {
-                let k = g.c(i, j);
-                let mut touched = false;
-                for n in 0..self.count() {
-                    let f = self.vf1[n][k];
-                    let solid = self.rho1[n][k] * self.alpha1[n].get(k).copied().unwrap_or(1.0);
-                    if f > 0.0 && solid < floors[n] {
-                        let mass = f * self.rho1[n][k] * vol;
-                        out.count += 1;
-                        out.mass += mass;
-                        out.internal_energy += mass * self.e1[n][k];
-                        self.vf1[n][k] = 0.0;
-                        touched = true;
-                    }
-                }
-                if touched {
-                    let (mut mass, mut energy) = (0.0, 0.0);
-                    for n in 0..self.count() {
-                        let mn = self.vf1[n][k] * self.rho1[n][k];
-                        mass += mn;
-                        energy += mn * self.e1[n][k];
-                    }
-                    rho_cell[k] = mass;
-                    e_cell[k] = if mass > 0.0 { energy / mass } else { 0.0 };
-                }
-            }
-        }
-        out
-    }
-
     /// Cell mean density and specific energy from level-`1` materials.
     pub fn means_level1(&self, g: &Grid, rho_cell: &mut [f64], e_cell: &mut [f64]) {
         let (vf, rho, e) = (&self.vf1, &self.rho1, &self.e1);
@@ -494,43 +390,6 @@ impl MaterialState {
         std::mem::swap(&mut self.vf0, &mut self.vf1);
         std::mem::swap(&mut self.rho0, &mut self.rho1);
         std::mem::swap(&mut self.e0, &mut self.e1);
-    }
-}
-
-/// Matter removed as debris by [`MaterialState::remove_debris`].
-#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct Debris {
-    /// Material entries (cell × material) removed.
-    pub count: u64,
-    /// Mass (kg/m).
-    pub mass: f64,
-    /// Internal energy (J/m).
-    pub internal_energy: f64,
-}
-
-impl std::ops::AddAssign for Debris {
-    fn add_assign(&mut self, o: Self) {
-        self.count += o.count;
-        self.mass += o.mass;
-        self.internal_energy += o.internal_energy;
-    }
-}
-
-/// The lowest density (kg/m³) the material's EOS describes: a table's first density
-/// node; 0 for the analytic models (nothing is debris).
-fn lowest_density(eos: &Eos) -> f64 {
-    match eos {
-        Eos::Table(t) => t.data().rho[0],
-        _ => 0.0,
-    }
-}
-
-/// The lowest specific energy (J/kg) the material's EOS describes: a table's lowest
-/// node energy; 0 for the analytic models.
-fn lowest_energy(eos: &Eos) -> f64 {
-    match eos {
-        Eos::Table(t) => t.data().e.iter().copied().fold(f64::INFINITY, f64::min),
-        _ => 0.0,
     }
 }
 

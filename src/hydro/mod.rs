@@ -287,10 +287,6 @@ pub struct Solver {
     /// since the start (negative for inflow), so that a mass balance can tell
     /// outflow from drift.
     pub mass_outflow: f64,
-    /// Matter removed as debris (below its table's density range) since the start;
-    /// its mass closes the mass balance like `mass_outflow`.
-    #[serde(default)]
-    pub debris: materials::Debris,
     /// The first time step the run took (s), the reference of the relative floor.
     #[serde(default)]
     pub first_dt: Option<f64>,
@@ -328,7 +324,6 @@ impl Solver {
             eos_fresh: false,
             cycle_seconds: 0.0,
             mass_outflow: 0.0,
-            debris: Default::default(),
             first_dt: None,
         }
     }
@@ -414,7 +409,7 @@ impl Solver {
                 );
             }
         }
-        timestep::cfl_limit(g, p.cfl, p.viscosity_linear, p.viscosity_quadratic, &s.density0, &s.soundspeed, &s.xvel0, &s.yvel0)
+        timestep::cfl_limit(g, p.cfl, p.viscosity_linear, p.viscosity_quadratic, &s.soundspeed, &s.xvel0, &s.yvel0)
     }
 
     /// Per-material level-0 EOS (P, c and, when read, T) and the cell's partial
@@ -688,8 +683,10 @@ impl Solver {
         advec_mom::advec_mom(&g, dir, self.params.remap_ke_fix, &s.density1, &mut s.energy1, &mut s.xvel1, &mut s.yvel1, &mut self.ws);
         if self.params.remap_ke_fix {
             if let Some(m) = self.materials.as_mut() {
-                m.share_remap_heat(&g, &self.ws.heat, &mut s.energy1);
-                for e in m.e1.iter_mut() {
+                // The same specific heat for every material of the cell.
+                let heat = &self.ws.heat;
+                for (e, vf) in m.e1.iter_mut().zip(&m.vf1) {
+                    kernel::par_update(&g, e, (0, g.nx as isize - 1), (0, g.ny as isize - 1), |k, x| if vf[k] > 0.0 { x + heat[k] } else { x });
                     self.bc.fill_cells(&g, e);
                 }
             }
@@ -702,16 +699,6 @@ impl Solver {
 
     fn reset_field(&mut self, dt: f64) {
         if let Some(m) = self.materials.as_mut() {
-            let s = &mut self.state;
-            let removed = m.remove_debris(&s.grid, &mut s.density1, &mut s.energy1);
-            if removed.count > 0 {
-                self.debris += removed;
-                for a in m.vf1.iter_mut() {
-                    self.bc.fill_cells(&s.grid, a);
-                }
-                self.bc.fill_cells(&s.grid, &mut s.density1);
-                self.bc.fill_cells(&s.grid, &mut s.energy1);
-            }
             m.reset();
         }
         let s = &mut self.state;

@@ -8,13 +8,8 @@ use super::viscosity::divergence;
 use crate::grid::Grid;
 use rayon::prelude::*;
 
-/// The smallest stable time step over interior cells that hold mass (`rho` > 0) and
-/// the cell that sets it. An empty cell moves nothing: its nodes' velocities matter
-/// only where they border matter, and there the neighbouring cell takes them. (A
-/// node left at 35 km/s by the last trace of spall debris otherwise held the
-/// reference scene's step at a sixth of its value for the rest of the run.)
-#[allow(clippy::too_many_arguments)]
-pub fn cfl_limit(g: &Grid, cfl: f64, c1: f64, c2: f64, rho: &[f64], c: &[f64], u: &[f64], v: &[f64]) -> (f64, (isize, isize)) {
+/// The smallest stable time step over interior cells and the cell that sets it.
+pub fn cfl_limit(g: &Grid, cfl: f64, c1: f64, c2: f64, c: &[f64], u: &[f64], v: &[f64]) -> (f64, (isize, isize)) {
     let l = (g.dx * g.dy).sqrt();
     let s = g.stride();
     let best = (0..g.ny as isize)
@@ -23,9 +18,6 @@ pub fn cfl_limit(g: &Grid, cfl: f64, c1: f64, c2: f64, rho: &[f64], c: &[f64], u
             let mut best = (f64::INFINITY, (0isize, j));
             for i in 0..g.nx as isize {
                 let k = g.idx(i, j);
-                if rho[k] == 0.0 {
-                    continue;
-                }
                 let umax = u[k].abs().max(u[k + 1].abs()).max(u[k + s].abs()).max(u[k + s + 1].abs());
                 let vmax = v[k].abs().max(v[k + 1].abs()).max(v[k + s].abs()).max(v[k + s + 1].abs());
                 let q = c1 * c[k] + c2 * l * (-divergence(g, k, u, v)).max(0.0);
@@ -67,27 +59,4 @@ pub fn cfl_limit(g: &Grid, cfl: f64, c1: f64, c2: f64, rho: &[f64], c: &[f64], u
             },
         );
     best
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// A node inside an empty 2 × 2 block moving at 10⁶ m/s does not limit the step;
-    /// the same node bordering matter does.
-    #[test]
-    fn empty_cells_do_not_limit_the_step() {
-        let g = Grid { nx: 6, ny: 6, dx: 1.0, dy: 1.0, x0: 0.0, y0: 0.0 };
-        let (mut rho, c, mut u, v) = (vec![1.0; g.len()], vec![1.0; g.len()], vec![0.0; g.len()], vec![0.0; g.len()]);
-        for (i, j) in [(2, 2), (3, 2), (2, 3), (3, 3)] {
-            rho[g.c(i, j)] = 0.0;
-        }
-        let uniform = cfl_limit(&g, 0.5, 0.0, 0.0, &rho, &c, &u, &v).0;
-        assert_eq!(uniform, 0.5);
-        u[g.n(3, 3)] = 1e6;
-        assert_eq!(cfl_limit(&g, 0.5, 0.0, 0.0, &rho, &c, &u, &v).0, uniform);
-        rho[g.c(3, 3)] = 1e-20;
-        let (dt, cell) = cfl_limit(&g, 0.5, 0.0, 0.0, &rho, &c, &u, &v);
-        assert!(dt < 1e-6 && cell == (3, 3), "{dt} at {cell:?}");
-    }
 }

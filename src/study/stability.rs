@@ -657,7 +657,7 @@ pub fn run_case(case: &Case) -> CaseReport {
         r.min_energy_margin = r.min_energy_margin.min(ext.min_energy_margin);
         r.fraction_excess = r.fraction_excess.max(ext.fraction_excess);
         let now = s.totals();
-        let drift = (now.mass - initial.mass + s.mass_outflow + s.debris.mass) / initial.mass;
+        let drift = (now.mass - initial.mass + s.mass_outflow) / initial.mass;
         if drift.abs() > r.mass_drift.abs() {
             r.mass_drift = drift;
         }
