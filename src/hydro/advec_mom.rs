@@ -36,8 +36,7 @@ pub fn advec_mom(g: &Grid, dir: Direction, ke_fix: bool, rho1: &[f64], e1: &mut 
     });
     let (ir, jr) = spans(dir, (-1, na + 1), (0, nc));
     par_fill(g, &mut ws.node_mass_post, ir, jr, |k, _, _| {
-        let m = |c: usize| rho1[c] * post[c];
-        0.25 * ((m(k - s - 1) + m(k - s)) + (m(k - 1) + m(k)))
+        0.25 * ((rho1[k - s - 1] * post[k - s - 1] + rho1[k - s] * post[k - s]) + (rho1[k - 1] * post[k - 1] + rho1[k] * post[k]))
     });
     let (nf, mpost) = (&ws.node_flux, &ws.node_mass_post);
     let du = d as usize;
@@ -51,8 +50,7 @@ pub fn advec_mom(g: &Grid, dir: Direction, ke_fix: bool, rho1: &[f64], e1: &mut 
         let (dn, up, dw) = if flux >= 0.0 { (ki, ki - d, ki + d) } else { (ki + d, ki + 2 * d, ki) };
         let (dn, up, dw) = (dn as usize, up as usize, dw as usize);
         let sigma = if mpost[dn] > 0.0 { (flux.abs() / mpost[dn]).min(1.0) } else { 1.0 };
-        let face = |w: &[f64]| w[dn] + 0.5 * (1.0 - sigma) * mc_slope(w[up], w[dn], w[dw]);
-        let (fu, fv) = (face(u), face(v));
+        let (fu, fv) = (face_value(u, dn, up, dw, sigma), face_value(v, dn, up, dw, sigma));
         [flux * fu, flux * fv, 0.5 * flux * fu * fu, 0.5 * flux * fv * fv]
     });
 
@@ -67,12 +65,7 @@ pub fn advec_mom(g: &Grid, dir: Direction, ke_fix: bool, rho1: &[f64], e1: &mut 
             return (0.0, 0.0, 0.0);
         }
         let m_pre = m_post - nf[k - du] + nf[k];
-        let component = |w: &[f64], mom: &[f64], ke: &[f64]| {
-            let new = (w[k] * m_pre + mom[k - du] - mom[k]) / m_post;
-            let ke_conservative = 0.5 * m_pre * w[k] * w[k] + ke[k - du] - ke[k];
-            (new, ke_conservative - 0.5 * m_post * new * new)
-        };
-        let ((nu, lu), (nv, lv)) = (component(u, mu, ku), component(v, mv, kv));
+        let ((nu, lu), (nv, lv)) = (node_update(k, du, m_pre, m_post, u, mu, ku), node_update(k, du, m_pre, m_post, v, mv, kv));
         (nu, nv, lu + lv)
     });
     std::mem::swap(xvel, &mut ws.node_u);
@@ -80,6 +73,27 @@ pub fn advec_mom(g: &Grid, dir: Direction, ke_fix: bool, rho1: &[f64], e1: &mut 
     if ke_fix {
         heat_cells(g, &ws.node_mass_post, &ws.ke_loss, e1, &mut ws.heat);
     }
+}
+
+/// A node's KE loss per unit of its mass (J/kg); none for an empty node.
+#[inline(always)]
+fn specific_loss(mass: f64, loss: f64) -> f64 {
+    if mass > 0.0 { loss / mass } else { 0.0 }
+}
+
+/// The MC-limited donor value of velocity component `w` on a dual face.
+#[inline(always)]
+fn face_value(w: &[f64], dn: usize, up: usize, dw: usize, sigma: f64) -> f64 {
+    w[dn] + 0.5 * (1.0 - sigma) * mc_slope(w[up], w[dn], w[dw])
+}
+
+/// New velocity component of node `k` and the KE the sweep lost on it against a
+/// conservative advection of KE with the same face values.
+#[inline(always)]
+fn node_update(k: usize, du: usize, m_pre: f64, m_post: f64, w: &[f64], mom: &[f64], ke: &[f64]) -> (f64, f64) {
+    let new = (w[k] * m_pre + mom[k - du] - mom[k]) / m_post;
+    let ke_conservative = 0.5 * m_pre * w[k] * w[k] + ke[k - du] - ke[k];
+    (new, ke_conservative - 0.5 * m_post * new * new)
 }
 
 /// Shares each node's KE loss (J/m) among its four cells in proportion to their
@@ -93,7 +107,7 @@ fn heat_cells(g: &Grid, node_mass: &[f64], loss: &[f64], e1: &mut [f64], heat: &
     let s = g.stride();
     let (nx, ny) = (g.nx as isize - 1, g.ny as isize - 1);
     par_update2(g, e1, heat, (0, nx), (0, ny), |k, e| {
-        let per_mass = |n: usize| if node_mass[n] > 0.0 { loss[n] / node_mass[n] } else { 0.0 };
+        let per_mass = |n: usize| specific_loss(node_mass[n], loss[n]);
         let de = 0.25 * ((per_mass(k) + per_mass(k + 1)) + (per_mass(k + s) + per_mass(k + s + 1)));
         let h = if de >= 0.0 || e <= 0.0 { de.max(0.0) } else { de.max(-0.5 * e) };
         (e + h, h)
