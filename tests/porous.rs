@@ -215,7 +215,7 @@ fn a_homogeneous_cell_follows_the_eps_alpha_curve_loading_and_unloading() {
     let rho00 = 3320.0 / alpha0;
     let mut eps = 0.0f64;
     let mut path = Vec::new();
-    let mut step = |m: &mut MaterialState, eps: &mut f64, d: f64| {
+    let step = |m: &mut MaterialState, eps: &mut f64, d: f64| {
         for a in [&mut m.vf0[0], &mut m.vf1[0]] {
             a[k] = 1.0;
         }
@@ -470,7 +470,8 @@ pressure = 1.0e5
 }
 
 /// Only the stages some material needs: no strength stage without strength, no
-/// compaction without a porous material.
+/// compaction without a porous material, no void-node work in a single-material
+/// scene without void.
 #[test]
 fn stage_list_holds_only_what_the_materials_need() {
     let names = |extra: &str| -> Vec<&'static str> {
@@ -478,7 +479,7 @@ fn stage_list_holds_only_what_the_materials_need() {
         solver(&text).stages().iter().map(|s| s.name()).collect()
     };
     let hydro = names("");
-    assert!(!hydro.contains(&"strength") && !hydro.contains(&"compaction"), "{hydro:?}");
+    assert!(!hydro.contains(&"strength") && !hydro.contains(&"compaction") && !hydro.contains(&"void_nodes"), "{hydro:?}");
     let porous = names("porosity = { porosity = 0.7 }");
     assert!(porous.contains(&"compaction") && !porous.contains(&"strength"), "{porous:?}");
     let strong = names("strength = { preset = \"chondrule\" }");

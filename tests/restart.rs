@@ -125,7 +125,7 @@ fn checkpoint_on_sigterm_restarts_to_identical_bits() {
     for s in SETS {
         c.args(["--set", s]);
     }
-    let mut child = c.args(["-o", "sig.h5", "--checkpoint-every", "100000"]).stderr(std::process::Stdio::piped()).spawn().unwrap();
+    let child = c.args(["-o", "sig.h5", "--checkpoint-every", "100000"]).stderr(std::process::Stdio::piped()).spawn().unwrap();
     let partial = d.join("sig.h5.partial");
     let t0 = std::time::Instant::now();
     while !partial.exists() && t0.elapsed().as_secs() < 60 {
@@ -163,11 +163,12 @@ fn bad_restarts_are_refused() {
     refused(&mesoshock(d, &["--restart", "cut.ckpt"]), "damaged");
     std::fs::write(d.join("junk.ckpt"), b"[grid]\ncells = [1, 1]\n").unwrap();
     refused(&mesoshock(d, &["--restart", "junk.ckpt"]), "not a mesoshock checkpoint");
-    // Another format version.
-    let mut v2 = ck.clone();
-    v2[12] = 2;
-    std::fs::write(d.join("v2.ckpt"), &v2).unwrap();
-    refused(&mesoshock(d, &["--restart", "v2.ckpt"]), "format version 2");
+    // Another format version (one byte as a postcard varint).
+    let other = mesoshock::checkpoint::FORMAT_VERSION + 1;
+    let mut newer = ck.clone();
+    newer[12] = u8::try_from(other).unwrap();
+    std::fs::write(d.join("newer.ckpt"), &newer).unwrap();
+    refused(&mesoshock(d, &["--restart", "newer.ckpt"]), &format!("format version {other}"));
     // A fresh run whose checkpoint file exists.
     refused(&mesoshock(d, &["-o", "b.h5", "--checkpoint", "a.ckpt", "--checkpoint-every", "5"]), "a.ckpt: exists (use --force");
     assert!(!d.join("b.h5.partial").exists(), "nothing written before the refusal");

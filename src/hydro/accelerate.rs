@@ -3,7 +3,7 @@
 //! outwards with (Δy/2, Δx/2)·P; a node gathers the forces of its four cells, so
 //! the loop is race-free. The nodal mass is a quarter of each cell's mass.
 
-use super::kernel::par_fill2;
+use super::kernel::{par_fill2, par_rows};
 use crate::grid::Grid;
 
 /// u¹ = u⁰ + Δt F / M on nodes `0..=nx × 0..=ny`; `kh` adds anti-hourglass forces.
@@ -12,18 +12,24 @@ pub fn accelerate(g: &Grid, dt: f64, rho0: &[f64], p: &[f64], q: &[f64], kh: Opt
     let s = g.stride();
     let vol = g.cell_volume();
     let (hx, hy) = (0.5 * g.dy, 0.5 * g.dx);
-    par_fill2(g, u1, v1, (0, g.nx as isize), (0, g.ny as isize), |k, _, _| {
-        let (sw, se, nw, ne) = (k - s - 1, k - s, k - 1, k);
-        let m = 0.25 * vol * ((rho0[sw] + rho0[se]) + (rho0[nw] + rho0[ne]));
-        let ps = |c: usize| p[c] + q[c];
-        let mut fx = hx * ((ps(sw) + ps(nw)) - (ps(se) + ps(ne)));
-        let mut fy = hy * ((ps(sw) + ps(se)) - (ps(nw) + ps(ne)));
-        if let Some((kx, ky)) = kh {
-            // Node is ll (Γ=+1) of ne, lr (−1) of nw, ur (+1) of sw, ul (−1) of se.
-            fx += (kx[nw] + kx[se]) - (kx[ne] + kx[sw]);
-            fy += (ky[nw] + ky[se]) - (ky[ne] + ky[sw]);
+    let si = s as isize;
+    par_rows(g, [u1, v1], (0, g.nx as isize), (0, g.ny as isize), |r, [u_new, v_new]| {
+        let (rc, pc, qc) = (r.node_cells(rho0, si), r.node_cells(p, si), r.node_cells(q, si));
+        let khc = kh.map(|(kx, ky)| (r.node_cells(kx, si), r.node_cells(ky, si)));
+        let (u_old, v_old) = (r.at(u0, 0), r.at(v0, 0));
+        for c in 0..r.n {
+            let [sw, se, nw, ne] = [0, 1, 2, 3];
+            let m = 0.25 * vol * ((rc[sw][c] + rc[se][c]) + (rc[nw][c] + rc[ne][c]));
+            let ps = |n: usize| pc[n][c] + qc[n][c];
+            let mut fx = hx * ((ps(sw) + ps(nw)) - (ps(se) + ps(ne)));
+            let mut fy = hy * ((ps(sw) + ps(se)) - (ps(nw) + ps(ne)));
+            if let Some((kx, ky)) = &khc {
+                // Node is ll (Γ=+1) of ne, lr (−1) of nw, ur (+1) of sw, ul (−1) of se.
+                fx += (kx[nw][c] + kx[se][c]) - (kx[ne][c] + kx[sw][c]);
+                fy += (ky[nw][c] + ky[se][c]) - (ky[ne][c] + ky[sw][c]);
+            }
+            (u_new[c], v_new[c]) = if m > 0.0 { (u_old[c] + dt * fx / m, v_old[c] + dt * fy / m) } else { (0.0, 0.0) };
         }
-        if m > 0.0 { (u0[k] + dt * fx / m, v0[k] + dt * fy / m) } else { (0.0, 0.0) }
     });
 }
 

@@ -8,7 +8,7 @@
 //! the second ends at V, the fixed cell. Mass fluxes are antisymmetric face values,
 //! so mass is conserved to round-off.
 
-use super::kernel::{Span, par_fill, par_fill2, superbee_slope};
+use super::kernel::{Span, par_rows, superbee_slope};
 use super::{Direction, Workspace};
 use crate::grid::{GHOST, Grid};
 
@@ -31,23 +31,26 @@ pub fn extents(g: &Grid, dir: Direction) -> (isize, isize) {
 /// Volumes of every padded cell before and after this sweep (into `ws.pre_vol`,
 /// `ws.post_vol`).
 pub fn sweep_volumes(g: &Grid, dir: Direction, first: bool, ws: &mut Workspace) {
-    let s = g.stride();
+    let s = g.stride() as isize;
     let vol = g.cell_volume();
     let gi = GHOST as isize;
-    let (fx, fy) = (&ws.vol_flux_x, &ws.vol_flux_y);
+    let (fx, fy) = (&ws.vol_flux_x[..], &ws.vol_flux_y[..]);
     let (all_i, all_j) = ((-gi, g.nx as isize + gi - 1), (-gi, g.ny as isize + gi - 1));
-    par_fill2(g, &mut ws.pre_vol, &mut ws.post_vol, all_i, all_j, |k, _, _| {
-        let dfx = fx[k + 1] - fx[k];
-        let dfy = fy[k + s] - fy[k];
-        let dalong = match dir {
-            Direction::X => dfx,
-            Direction::Y => dfy,
-        };
-        if first {
-            let pre = vol + dfx + dfy;
-            (pre, pre - dalong)
-        } else {
-            (vol + dalong, vol)
+    par_rows(g, [&mut ws.pre_vol, &mut ws.post_vol], all_i, all_j, |r, [pre, post]| {
+        let (fx0, fx1, fy0, fy1) = (r.at(fx, 0), r.at(fx, 1), r.at(fy, 0), r.at(fy, s));
+        for c in 0..r.n {
+            let dfx = fx1[c] - fx0[c];
+            let dfy = fy1[c] - fy0[c];
+            let dalong = match dir {
+                Direction::X => dfx,
+                Direction::Y => dfy,
+            };
+            (pre[c], post[c]) = if first {
+                let p = vol + dfx + dfy;
+                (p, p - dalong)
+            } else {
+                (vol + dalong, vol)
+            };
         }
     });
 }
@@ -59,6 +62,14 @@ pub fn donor_cells(f: usize, flux: f64, d: isize) -> (usize, usize, usize) {
     if flux > 0.0 { ((f - d) as usize, (f - 2 * d) as usize, f as usize) } else { (f as usize, (f + d) as usize, (f - d) as usize) }
 }
 
+/// Donor, upwind and downwind values of a face from the four cells around it
+/// (`w_m2, w_m1 | w_0, w_1` along the sweep, the face between `w_m1` and `w_0`),
+/// for a flux along the sweep (`fwd`) or against it. Selected, not branched to.
+#[inline(always)]
+pub fn upwind_cells(fwd: bool, w_m2: f64, w_m1: f64, w_0: f64, w_1: f64) -> (f64, f64, f64) {
+    if fwd { (w_m1, w_m2, w_0) } else { (w_0, w_1, w_m1) }
+}
+
 /// One sweep: updates `rho1`, `e1` on interior cells and leaves in `ws` the face
 /// mass fluxes and post-sweep volumes that the momentum sweep needs.
 pub fn advec_cell(g: &Grid, dir: Direction, first: bool, rho1: &mut Vec<f64>, e1: &mut Vec<f64>, ws: &mut Workspace) {
@@ -66,39 +77,54 @@ pub fn advec_cell(g: &Grid, dir: Direction, first: bool, rho1: &mut Vec<f64>, e1
     let (na, nc) = extents(g, dir);
     sweep_volumes(g, dir, first, ws);
     let along_flux = match dir {
-        Direction::X => &ws.vol_flux_x,
-        Direction::Y => &ws.vol_flux_y,
+        Direction::X => &ws.vol_flux_x[..],
+        Direction::Y => &ws.vol_flux_y[..],
     };
-    let pre = &ws.pre_vol;
-    let (rho, e) = (&*rho1, &*e1);
-    let donor = |f: usize, flux: f64| donor_cells(f, flux, d);
+    let pre = &ws.pre_vol[..];
+    let (rho, e) = (&rho1[..], &e1[..]);
 
     // Mass fluxes on faces one past the domain in both directions (the momentum
     // sweep averages them onto the dual faces of boundary nodes).
     let (ir, jr) = spans(dir, (-1, na + 1), (-1, nc));
-    par_fill(g, &mut ws.mass_flux, ir, jr, |k, _, _| {
-        let flux = along_flux[k];
-        let (dn, up, dw) = donor(k, flux);
-        let sigma = flux.abs() / pre[dn];
-        flux * (rho[dn] + 0.5 * (1.0 - sigma) * superbee_slope(rho[up], rho[dn], rho[dw]))
+    par_rows(g, [&mut ws.mass_flux], ir, jr, |r, [out]| {
+        let flux = r.at(along_flux, 0);
+        let (p_m1, p_0) = (r.at(pre, -d), r.at(pre, 0));
+        let w = [r.at(rho, -2 * d), r.at(rho, -d), r.at(rho, 0), r.at(rho, d)];
+        for c in 0..r.n {
+            let f = flux[c];
+            let fwd = f > 0.0;
+            let (dn, up, dw) = upwind_cells(fwd, w[0][c], w[1][c], w[2][c], w[3][c]);
+            let sigma = f.abs() / if fwd { p_m1[c] } else { p_0[c] };
+            out[c] = f * (dn + 0.5 * (1.0 - sigma) * superbee_slope(up, dn, dw));
+        }
     });
-    let mf = &ws.mass_flux;
+    let mf = &ws.mass_flux[..];
     let (ir, jr) = spans(dir, (0, na), (0, nc - 1));
-    par_fill(g, &mut ws.ener_flux, ir, jr, |k, _, _| {
-        let (dn, up, dw) = donor(k, along_flux[k]);
-        let m = rho[dn] * pre[dn];
-        let sigma = if m > 0.0 { (mf[k].abs() / m).min(1.0) } else { 0.0 };
-        mf[k] * (e[dn] + 0.5 * (1.0 - sigma) * superbee_slope(e[up], e[dn], e[dw]))
+    par_rows(g, [&mut ws.ener_flux], ir, jr, |r, [out]| {
+        let (flux, m) = (r.at(along_flux, 0), r.at(mf, 0));
+        let (p_m1, p_0, r_m1, r_0) = (r.at(pre, -d), r.at(pre, 0), r.at(rho, -d), r.at(rho, 0));
+        let w = [r.at(e, -2 * d), r.at(e, -d), r.at(e, 0), r.at(e, d)];
+        for c in 0..r.n {
+            let fwd = flux[c] > 0.0;
+            let (dn, up, dw) = upwind_cells(fwd, w[0][c], w[1][c], w[2][c], w[3][c]);
+            let donor_mass = if fwd { r_m1[c] * p_m1[c] } else { r_0[c] * p_0[c] };
+            let sigma = if donor_mass > 0.0 { (m[c].abs() / donor_mass).min(1.0) } else { 0.0 };
+            out[c] = m[c] * (dn + 0.5 * (1.0 - sigma) * superbee_slope(up, dn, dw));
+        }
     });
 
-    let (ef, post) = (&ws.ener_flux, &ws.post_vol);
-    let du = d as usize;
+    let (ef, post) = (&ws.ener_flux[..], &ws.post_vol[..]);
     let (ir, jr) = spans(dir, (0, na - 1), (0, nc - 1));
-    par_fill2(g, &mut ws.cell_a, &mut ws.cell_b, ir, jr, |k, _, _| {
-        let pre_mass = rho[k] * pre[k];
-        let post_mass = pre_mass + mf[k] - mf[k + du];
-        let post_energy = (e[k] * pre_mass + ef[k] - ef[k + du]) / post_mass;
-        (post_mass / post[k], post_energy)
+    par_rows(g, [&mut ws.cell_a, &mut ws.cell_b], ir, jr, |r, [rho_new, e_new]| {
+        let (r0, e0, p0, v1) = (r.at(rho, 0), r.at(e, 0), r.at(pre, 0), r.at(post, 0));
+        let (m_in, m_out, e_in, e_out) = (r.at(mf, 0), r.at(mf, d), r.at(ef, 0), r.at(ef, d));
+        for c in 0..r.n {
+            let pre_mass = r0[c] * p0[c];
+            let post_mass = pre_mass + m_in[c] - m_out[c];
+            let post_energy = (e0[c] * pre_mass + e_in[c] - e_out[c]) / post_mass;
+            rho_new[c] = post_mass / v1[c];
+            e_new[c] = post_energy;
+        }
     });
     std::mem::swap(rho1, &mut ws.cell_a);
     std::mem::swap(e1, &mut ws.cell_b);

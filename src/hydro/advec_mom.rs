@@ -11,13 +11,36 @@
 //! DeBar 1974; Benson 1992 §4.5), so total energy is conserved by the remap too.
 
 use super::advec_cell::{extents, spans};
-use super::kernel::{mc_slope, par_fill, par_fill3, par_fill4, par_update2};
+use super::kernel::{Row, at4, mc_slope, par_rows};
 use super::{Direction, Workspace};
 use crate::grid::Grid;
 
-/// Advects both velocity components along `dir`.
+/// What the sweep does with the kinetic energy its momentum remap dissipates.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum KeFix {
+    /// Nothing: the loss leaves the total energy.
+    Off,
+    /// Returned to the cells as heat (the DeBar fix).
+    Heat,
+    /// As `Heat`, and the specific heat per cell is kept in `ws.heat` for the
+    /// materials of mixed cells.
+    HeatAndRecord,
+}
+
+/// Advects both velocity components along `dir`; nodes below `void_mass` (kg/m)
+/// return no heat.
 #[allow(clippy::too_many_arguments)]
-pub fn advec_mom(g: &Grid, dir: Direction, ke_fix: bool, rho1: &[f64], e1: &mut [f64], xvel: &mut Vec<f64>, yvel: &mut Vec<f64>, ws: &mut Workspace) {
+pub fn advec_mom(
+    g: &Grid,
+    dir: Direction,
+    ke_fix: KeFix,
+    void_mass: f64,
+    rho1: &[f64],
+    e1: &mut [f64],
+    xvel: &mut Vec<f64>,
+    yvel: &mut Vec<f64>,
+    ws: &mut Workspace,
+) {
     let s = g.stride();
     let d = dir.offset(g);
     let a = match dir {
@@ -25,53 +48,98 @@ pub fn advec_mom(g: &Grid, dir: Direction, ke_fix: bool, rho1: &[f64], e1: &mut 
         Direction::Y => 1,
     };
     let (na, nc) = extents(g, dir);
-    let (mf, post) = (&ws.mass_flux, &ws.post_vol);
+    let (mf, post) = (&ws.mass_flux[..], &ws.post_vol[..]);
 
-    // Mass flux through the dual face between node k and node k + d.
-    let (ir, jr) = spans(dir, (-1, na), (0, nc));
-    par_fill(g, &mut ws.node_flux, ir, jr, |k, _, _| {
-        let k = k as isize;
-        let at = |o: isize| mf[(k + o) as usize];
-        0.25 * ((at(-a) + at(0)) + (at(d - a) + at(d)))
-    });
     let (ir, jr) = spans(dir, (-1, na + 1), (0, nc));
-    par_fill(g, &mut ws.node_mass_post, ir, jr, |k, _, _| {
-        0.25 * ((rho1[k - s - 1] * post[k - s - 1] + rho1[k - s] * post[k - s]) + (rho1[k - 1] * post[k - 1] + rho1[k] * post[k]))
+    let si = s as isize;
+    par_rows(g, [&mut ws.node_mass_post], ir, jr, |r, [out]| {
+        let (r_sw, r_se, r_nw, r_ne) = (r.at(rho1, -si - 1), r.at(rho1, -si), r.at(rho1, -1), r.at(rho1, 0));
+        let (v_sw, v_se, v_nw, v_ne) = (r.at(post, -si - 1), r.at(post, -si), r.at(post, -1), r.at(post, 0));
+        for c in 0..r.n {
+            out[c] = 0.25 * ((r_sw[c] * v_sw[c] + r_se[c] * v_se[c]) + (r_nw[c] * v_nw[c] + r_ne[c] * v_ne[c]));
+        }
     });
-    let (nf, mpost) = (&ws.node_flux, &ws.node_mass_post);
-    let du = d as usize;
+    let mpost = &ws.node_mass_post[..];
     let (u, v) = (&**xvel, &**yvel);
 
-    // Both components' momentum and KE fluxes in one pass.
+    // Both components' momentum and KE fluxes in one pass. The donor, upwind and
+    // downwind nodes of a dual face are selected, not branched to, so the row
+    // loop has no data-dependent jumps.
     let (ir, jr) = spans(dir, (-1, na), (0, nc));
-    par_fill4(g, &mut ws.mom_flux_u, &mut ws.mom_flux_v, &mut ws.ke_flux_u, &mut ws.ke_flux_v, ir, jr, |k| {
-        let flux = nf[k];
-        let ki = k as isize;
-        let (dn, up, dw) = if flux >= 0.0 { (ki, ki - d, ki + d) } else { (ki + d, ki + 2 * d, ki) };
-        let (dn, up, dw) = (dn as usize, up as usize, dw as usize);
-        let sigma = if mpost[dn] > 0.0 { (flux.abs() / mpost[dn]).min(1.0) } else { 1.0 };
-        let (fu, fv) = (face_value(u, dn, up, dw, sigma), face_value(v, dn, up, dw, sigma));
-        [flux * fu, flux * fv, 0.5 * flux * fu * fu, 0.5 * flux * fv * fv]
+    par_rows(g, [&mut ws.mom_flux_u, &mut ws.mom_flux_v, &mut ws.ke_flux_u, &mut ws.ke_flux_v], ir, jr, |r, [mu, mv, ku, kv]| {
+        let flux = DualFlux::new(&r, mf, d, a);
+        let (m0, m1) = (r.at(mpost, 0), r.at(mpost, d));
+        let u_ = [r.at(u, -d), r.at(u, 0), r.at(u, d), r.at(u, 2 * d)];
+        let v_ = [r.at(v, -d), r.at(v, 0), r.at(v, d), r.at(v, 2 * d)];
+        for c in 0..r.n {
+            let f = flux.out(c);
+            let fwd = f >= 0.0;
+            let m_dn = if fwd { m0[c] } else { m1[c] };
+            let sigma = if m_dn > 0.0 { (f.abs() / m_dn).min(1.0) } else { 1.0 };
+            let fu = upwind_face_value(fwd, u_[0][c], u_[1][c], u_[2][c], u_[3][c], sigma);
+            let fv = upwind_face_value(fwd, v_[0][c], v_[1][c], v_[2][c], v_[3][c], sigma);
+            mu[c] = f * fu;
+            mv[c] = f * fv;
+            ku[c] = 0.5 * f * fu * fu;
+            kv[c] = 0.5 * f * fv * fv;
+        }
     });
 
     // New node velocities, and the KE the remap lost against a conservative
     // advection of KE with the same face values. The node mass before the sweep
     // follows from the one after it and the dual-face fluxes.
-    let (mu, mv, ku, kv) = (&ws.mom_flux_u, &ws.mom_flux_v, &ws.ke_flux_u, &ws.ke_flux_v);
+    let (mu, mv, ku, kv) = (&ws.mom_flux_u[..], &ws.mom_flux_v[..], &ws.ke_flux_u[..], &ws.ke_flux_v[..]);
     let (ir, jr) = spans(dir, (0, na), (0, nc));
-    par_fill3(g, &mut ws.node_u, &mut ws.node_v, &mut ws.ke_loss, ir, jr, |k, _, _| {
-        let m_post = mpost[k];
-        if m_post <= 0.0 {
-            return (0.0, 0.0, 0.0);
+    par_rows(g, [&mut ws.node_u, &mut ws.node_v, &mut ws.ke_loss], ir, jr, |r, [nu, nv, kl]| {
+        let (m_post, flux) = (r.at(mpost, 0), DualFlux::new(&r, mf, d, a));
+        let (u0, mu_in, mu_out, ku_in, ku_out) = (r.at(u, 0), r.at(mu, -d), r.at(mu, 0), r.at(ku, -d), r.at(ku, 0));
+        let (v0, mv_in, mv_out, kv_in, kv_out) = (r.at(v, 0), r.at(mv, -d), r.at(mv, 0), r.at(kv, -d), r.at(kv, 0));
+        for c in 0..r.n {
+            let mp = m_post[c];
+            let m_pre = mp - flux.inward(c) + flux.out(c);
+            let (xu, lu) = node_update(m_pre, mp, u0[c], mu_in[c], mu_out[c], ku_in[c], ku_out[c]);
+            let (xv, lv) = node_update(m_pre, mp, v0[c], mv_in[c], mv_out[c], kv_in[c], kv_out[c]);
+            let empty = mp <= 0.0;
+            nu[c] = if empty { 0.0 } else { xu };
+            nv[c] = if empty { 0.0 } else { xv };
+            // A void node's KE balance is round-off over almost no mass (module
+            // `void_nodes`): none of it is returned as heat.
+            kl[c] = if empty || mp < void_mass { 0.0 } else { lu + lv };
         }
-        let m_pre = m_post - nf[k - du] + nf[k];
-        let ((nu, lu), (nv, lv)) = (node_update(k, du, m_pre, m_post, u, mu, ku), node_update(k, du, m_pre, m_post, v, mv, kv));
-        (nu, nv, lu + lv)
     });
     std::mem::swap(xvel, &mut ws.node_u);
     std::mem::swap(yvel, &mut ws.node_v);
-    if ke_fix {
-        heat_cells(g, &ws.node_mass_post, &ws.ke_loss, e1, &mut ws.heat);
+    match ke_fix {
+        KeFix::Off => {}
+        KeFix::Heat => heat_cells(g, &ws.node_mass_post, &ws.ke_loss, e1, None),
+        KeFix::HeatAndRecord => heat_cells(g, &ws.node_mass_post, &ws.ke_loss, e1, Some(&mut ws.heat)),
+    }
+}
+
+/// Mass fluxes through the two dual faces of each node of a row along the sweep
+/// (offset `d`; `a` across it): the mean of the four cell-face mass fluxes of the
+/// same sweep around the dual face. Computed where used, from six windows of the
+/// cell-face fluxes, rather than stored: a whole array less to write and read
+/// twice per sweep.
+struct DualFlux<'a> {
+    /// Cell-face fluxes at offsets −d−a, −d, −a, 0, d−a, d of each node.
+    w: [&'a [f64]; 6],
+}
+
+impl<'a> DualFlux<'a> {
+    #[inline(always)]
+    fn new(r: &Row, mf: &'a [f64], d: isize, a: isize) -> Self {
+        Self { w: [r.at(mf, -d - a), r.at(mf, -d), r.at(mf, -a), r.at(mf, 0), r.at(mf, d - a), r.at(mf, d)] }
+    }
+    /// Through the face between node k and node k + d.
+    #[inline(always)]
+    fn out(&self, c: usize) -> f64 {
+        0.25 * ((self.w[2][c] + self.w[3][c]) + (self.w[4][c] + self.w[5][c]))
+    }
+    /// Through the face between node k − d and node k.
+    #[inline(always)]
+    fn inward(&self, c: usize) -> f64 {
+        0.25 * ((self.w[0][c] + self.w[1][c]) + (self.w[2][c] + self.w[3][c]))
     }
 }
 
@@ -81,18 +149,22 @@ fn specific_loss(mass: f64, loss: f64) -> f64 {
     if mass > 0.0 { loss / mass } else { 0.0 }
 }
 
-/// The MC-limited donor value of velocity component `w` on a dual face.
+/// The MC-limited donor value of a velocity component on a dual face, from the
+/// four nodes behind and ahead of it (`w_m1, w_0 | w_1, w_2` along the sweep),
+/// upwind of the flow direction `fwd`.
 #[inline(always)]
-fn face_value(w: &[f64], dn: usize, up: usize, dw: usize, sigma: f64) -> f64 {
-    w[dn] + 0.5 * (1.0 - sigma) * mc_slope(w[up], w[dn], w[dw])
+fn upwind_face_value(fwd: bool, w_m1: f64, w_0: f64, w_1: f64, w_2: f64, sigma: f64) -> f64 {
+    let (dn, up, dw) = if fwd { (w_0, w_m1, w_1) } else { (w_1, w_2, w_0) };
+    dn + 0.5 * (1.0 - sigma) * mc_slope(up, dn, dw)
 }
 
-/// New velocity component of node `k` and the KE the sweep lost on it against a
-/// conservative advection of KE with the same face values.
+/// New velocity component of a node from its old value `w`, the momentum fluxes
+/// in and out, and the KE the sweep lost on it against a conservative advection
+/// of KE with the same face values (`ke_in`, `ke_out`).
 #[inline(always)]
-fn node_update(k: usize, du: usize, m_pre: f64, m_post: f64, w: &[f64], mom: &[f64], ke: &[f64]) -> (f64, f64) {
-    let new = (w[k] * m_pre + mom[k - du] - mom[k]) / m_post;
-    let ke_conservative = 0.5 * m_pre * w[k] * w[k] + ke[k - du] - ke[k];
+fn node_update(m_pre: f64, m_post: f64, w: f64, mom_in: f64, mom_out: f64, ke_in: f64, ke_out: f64) -> (f64, f64) {
+    let new = (w * m_pre + mom_in - mom_out) / m_post;
+    let ke_conservative = 0.5 * m_pre * w * w + ke_in - ke_out;
     (new, ke_conservative - 0.5 * m_post * new * new)
 }
 
@@ -103,13 +175,30 @@ fn node_update(k: usize, du: usize, m_pre: f64, m_post: f64, w: &[f64], mom: &[f
 /// take at most half of a cell's internal energy, so cold gas (e = 0, as in Noh's
 /// problem) never goes negative. Energy left unbalanced by that limit shows in the
 /// run's reported energy drift.
-fn heat_cells(g: &Grid, node_mass: &[f64], loss: &[f64], e1: &mut [f64], heat: &mut [f64]) {
-    let s = g.stride();
-    let (nx, ny) = (g.nx as isize - 1, g.ny as isize - 1);
-    par_update2(g, e1, heat, (0, nx), (0, ny), |k, e| {
-        let per_mass = |n: usize| specific_loss(node_mass[n], loss[n]);
-        let de = 0.25 * ((per_mass(k) + per_mass(k + 1)) + (per_mass(k + s) + per_mass(k + s + 1)));
-        let h = if de >= 0.0 || e <= 0.0 { de.max(0.0) } else { de.max(-0.5 * e) };
-        (e + h, h)
-    });
+fn heat_cells(g: &Grid, node_mass: &[f64], loss: &[f64], e1: &mut [f64], record: Option<&mut [f64]>) {
+    let s = g.stride() as isize;
+    let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
+    match record {
+        None => par_rows(g, [e1], all.0, all.1, |r, [e]| {
+            let (m, l) = (r.cell_corners(node_mass, s), r.cell_corners(loss, s));
+            for c in 0..r.n {
+                e[c] += cell_heat(at4(&m, c), at4(&l, c), e[c]);
+            }
+        }),
+        Some(h) => par_rows(g, [e1, h], all.0, all.1, |r, [e, h]| {
+            let (m, l) = (r.cell_corners(node_mass, s), r.cell_corners(loss, s));
+            for c in 0..r.n {
+                h[c] = cell_heat(at4(&m, c), at4(&l, c), e[c]);
+                e[c] += h[c];
+            }
+        }),
+    }
+}
+
+/// The heat (J/kg) a cell of specific energy `e` takes from the KE losses of its
+/// four nodes (masses `m`, losses `l`), limited as described at [`heat_cells`].
+#[inline(always)]
+fn cell_heat(m: [f64; 4], l: [f64; 4], e: f64) -> f64 {
+    let de = 0.25 * ((specific_loss(m[0], l[0]) + specific_loss(m[1], l[1])) + (specific_loss(m[2], l[2]) + specific_loss(m[3], l[3])));
+    if de >= 0.0 || e <= 0.0 { de.max(0.0) } else { de.max(-0.5 * e) }
 }

@@ -1,6 +1,8 @@
-//! Row-parallel loops shared by the stages. Each writes one or two padded arrays
-//! over an inclusive (i, j) range; rows go to rayon, so every value is computed by
-//! exactly one thread and results do not depend on the thread count.
+//! Row-parallel loops shared by the stages. Each writes padded arrays over an
+//! inclusive (i, j) range; rows go to rayon, so every value is computed by exactly
+//! one thread and results do not depend on the thread count. The hot stages use
+//! [`par_rows`] directly and read their stencils as row windows; the `par_fill`
+//! family wraps it for per-point closures.
 
 use crate::grid::{GHOST, Grid};
 use rayon::prelude::*;
@@ -10,97 +12,102 @@ pub type Span = (isize, isize);
 
 const G: isize = GHOST as isize;
 
-/// Padded column indices of an inclusive cell range (a half-open range, which the
-/// compiler unrolls and vectorises better than `a..=b`).
+/// One row's stretch of an `ir × jr` range: the padded index of its first point,
+/// its length and its row. A kernel reads its stencil as windows of the inputs
+/// ([`Row::at`]), all of length `n`, so the compiler drops the bounds checks and
+/// can vectorise the loop over the row.
+#[derive(Clone, Copy, Debug)]
+pub struct Row {
+    pub start: usize,
+    pub n: usize,
+    pub j: isize,
+    pub i0: isize,
+}
+
+impl Row {
+    /// The row's window of `a`, shifted by the stencil offset `off` (±1 along x,
+    /// ±stride along y).
+    #[inline(always)]
+    pub fn at<'a>(&self, a: &'a [f64], off: isize) -> &'a [f64] {
+        &a[(self.start as isize + off) as usize..][..self.n]
+    }
+
+    /// Windows of the four nodes of each cell of a row of cells: (ll, lr, ul, ur);
+    /// `s` is the row stride.
+    #[inline(always)]
+    pub fn cell_corners<'a>(&self, a: &'a [f64], s: isize) -> [&'a [f64]; 4] {
+        [self.at(a, 0), self.at(a, 1), self.at(a, s), self.at(a, s + 1)]
+    }
+
+    /// Windows of the four cells around each node of a row of nodes: (sw, se, nw, ne).
+    #[inline(always)]
+    pub fn node_cells<'a>(&self, a: &'a [f64], s: isize) -> [&'a [f64]; 4] {
+        [self.at(a, -s - 1), self.at(a, -s), self.at(a, -1), self.at(a, 0)]
+    }
+}
+
+/// Value `c` of four windows (as returned by [`Row::cell_corners`]).
 #[inline(always)]
-fn cols(ir: Span) -> std::ops::Range<usize> {
-    (ir.0 + G) as usize..(ir.1 + G + 1) as usize
+pub fn at4(w: &[&[f64]; 4], c: usize) -> [f64; 4] {
+    [w[0][c], w[1][c], w[2][c], w[3][c]]
+}
+
+/// The outputs' base pointers, shared with the row tasks.
+struct RowPtrs<const N: usize>([*mut f64; N]);
+// SAFETY: every task writes only its own row's window (see `par_rows`).
+unsafe impl<const N: usize> Sync for RowPtrs<N> {}
+
+/// Runs `f(row, windows)` for every row of `ir × jr` in parallel, with each
+/// output's window of that row. Rows go to rayon; every value is written by
+/// exactly one task, so results do not depend on the thread count.
+pub fn par_rows<const N: usize>(g: &Grid, outs: [&mut [f64]; N], ir: Span, jr: Span, f: impl Fn(Row, [&mut [f64]; N]) + Sync) {
+    if ir.1 < ir.0 || jr.1 < jr.0 {
+        return;
+    }
+    let n = (ir.1 - ir.0 + 1) as usize;
+    assert!(ir.0 >= -G && ir.1 + G < g.stride() as isize && jr.0 >= -G && jr.1 + G < g.rows() as isize, "kernel range {ir:?} × {jr:?} outside the padded grid");
+    let end = g.idx(ir.1, jr.1) + 1;
+    assert!(outs.iter().all(|o| o.len() >= end), "kernel output shorter than the padded grid");
+    let ptrs = RowPtrs(outs.map(|o| o.as_mut_ptr()));
+    let ptrs = &ptrs;
+    (jr.0..=jr.1).into_par_iter().for_each(|j| {
+        let start = g.idx(ir.0, j);
+        // SAFETY: the outputs are exclusive borrows held for the whole call and
+        // distinct from each other (the borrow checker sees N separate `&mut`).
+        // The window [start, start + n) lies inside row j of the padded layout
+        // (range checked above) and inside each output (length checked above), so
+        // windows of different rows never overlap and no two tasks share a value.
+        let windows = ptrs.0.map(|p| unsafe { std::slice::from_raw_parts_mut(p.add(start), n) });
+        f(Row { start, n, j, i0: ir.0 }, windows)
+    });
 }
 
 /// `out[idx] = f(idx, i, j)` over `ir × jr`.
 pub fn par_fill(g: &Grid, out: &mut [f64], ir: Span, jr: Span, f: impl Fn(usize, isize, isize) -> f64 + Sync) {
-    let s = g.stride();
-    out.par_chunks_mut(s).enumerate().for_each(|(r, row)| {
-        let j = Grid::row_of(r);
-        if j < jr.0 || j > jr.1 {
-            return;
-        }
-        let base = r * s;
-        for k in cols(ir) {
-            let i = k as isize - G;
-            row[k] = f(base + k, i, j);
+    par_rows(g, [out], ir, jr, |r, [o]| {
+        for c in 0..r.n {
+            o[c] = f(r.start + c, r.i0 + c as isize, r.j);
         }
     });
 }
 
 /// `(a[idx], b[idx]) = f(idx, i, j)` over `ir × jr`.
 pub fn par_fill2(g: &Grid, a: &mut [f64], b: &mut [f64], ir: Span, jr: Span, f: impl Fn(usize, isize, isize) -> (f64, f64) + Sync) {
-    let s = g.stride();
-    a.par_chunks_mut(s).zip(b.par_chunks_mut(s)).enumerate().for_each(|(r, (ra, rb))| {
-        let j = Grid::row_of(r);
-        if j < jr.0 || j > jr.1 {
-            return;
-        }
-        let base = r * s;
-        for k in cols(ir) {
-            let i = k as isize - G;
-            let (x, y) = f(base + k, i, j);
-            ra[k] = x;
-            rb[k] = y;
+    par_rows(g, [a, b], ir, jr, |r, [a, b]| {
+        for c in 0..r.n {
+            (a[c], b[c]) = f(r.start + c, r.i0 + c as isize, r.j);
         }
     });
 }
 
-/// `(a, b, c)[idx] = f(idx, i, j)` over `ir × jr`, three arrays in one pass (no
-/// allocation, unlike [`par_fill_n`]).
-pub fn par_fill3(g: &Grid, a: &mut [f64], b: &mut [f64], c: &mut [f64], ir: Span, jr: Span, f: impl Fn(usize, isize, isize) -> (f64, f64, f64) + Sync) {
-    let s = g.stride();
-    a.par_chunks_mut(s).zip(b.par_chunks_mut(s)).zip(c.par_chunks_mut(s)).enumerate().for_each(|(r, ((ra, rb), rc))| {
-        let j = Grid::row_of(r);
-        if j < jr.0 || j > jr.1 {
-            return;
-        }
-        let base = r * s;
-        for k in cols(ir) {
-            let i = k as isize - G;
-            let (x, y, z) = f(base + k, i, j);
-            ra[k] = x;
-            rb[k] = y;
-            rc[k] = z;
-        }
-    });
-}
-
-/// As [`par_fill3`], four arrays in one pass.
-#[allow(clippy::too_many_arguments)]
-pub fn par_fill4(g: &Grid, a: &mut [f64], b: &mut [f64], c: &mut [f64], d: &mut [f64], ir: Span, jr: Span, f: impl Fn(usize) -> [f64; 4] + Sync) {
-    let s = g.stride();
-    a.par_chunks_mut(s).zip(b.par_chunks_mut(s)).zip(c.par_chunks_mut(s).zip(d.par_chunks_mut(s))).enumerate().for_each(|(r, ((ra, rb), (rc, rd)))| {
-        let j = Grid::row_of(r);
-        if j < jr.0 || j > jr.1 {
-            return;
-        }
-        let base = r * s;
-        for k in cols(ir) {
-            [ra[k], rb[k], rc[k], rd[k]] = f(base + k);
-        }
-    });
-}
-
-/// `(a[idx], b[idx]) = f(idx, a[idx])` over `ir × jr`: updates `a` in place and
-/// records a second value per cell in the same pass.
-pub fn par_update2(g: &Grid, a: &mut [f64], b: &mut [f64], ir: Span, jr: Span, f: impl Fn(usize, f64) -> (f64, f64) + Sync) {
-    let s = g.stride();
-    a.par_chunks_mut(s).zip(b.par_chunks_mut(s)).enumerate().for_each(|(r, (ra, rb))| {
-        let j = Grid::row_of(r);
-        if j < jr.0 || j > jr.1 {
-            return;
-        }
-        let base = r * s;
-        for k in cols(ir) {
-            let (x, y) = f(base + k, ra[k]);
-            ra[k] = x;
-            rb[k] = y;
+/// `outs[n][idx] = f(idx, i, j)[n]` over `ir × jr`, for N arrays at once.
+pub fn par_fill_n<const N: usize>(g: &Grid, outs: [&mut [f64]; N], ir: Span, jr: Span, f: impl Fn(usize, isize, isize) -> [f64; N] + Sync + Send) {
+    par_rows(g, outs, ir, jr, |r, mut o| {
+        for c in 0..r.n {
+            let v = f(r.start + c, r.i0 + c as isize, r.j);
+            for (w, x) in o.iter_mut().zip(v) {
+                w[c] = x;
+            }
         }
     });
 }
@@ -114,24 +121,12 @@ pub fn par_fill_hinted<const N: usize>(
     jr: Span,
     f: impl Fn(usize, &mut crate::eos::table::TableHint) -> [f64; N] + Sync + Send,
 ) {
-    let s = g.stride();
-    let rows = g.rows();
-    let mut iters = outs.map(|a| a.chunks_mut(s));
-    let mut table: Vec<[&mut [f64]; N]> = Vec::with_capacity(rows);
-    for _ in 0..rows {
-        table.push(std::array::from_fn(|n| iters[n].next().expect("padded rows")));
-    }
-    table.into_par_iter().enumerate().for_each(|(r, row)| {
-        let j = Grid::row_of(r);
-        if j < jr.0 || j > jr.1 {
-            return;
-        }
-        let base = r * s;
+    par_rows(g, outs, ir, jr, |r, mut o| {
         let mut hint = crate::eos::table::TableHint::default();
-        for k in cols(ir) {
-            let v = f(base + k, &mut hint);
-            for n in 0..N {
-                row[n][k] = v[n];
+        for c in 0..r.n {
+            let v = f(r.start + c, &mut hint);
+            for (w, x) in o.iter_mut().zip(v) {
+                w[c] = x;
             }
         }
     });
@@ -139,15 +134,9 @@ pub fn par_fill_hinted<const N: usize>(
 
 /// `out[idx] = f(idx, out[idx])` over `ir × jr` (in-place update).
 pub fn par_update(g: &Grid, out: &mut [f64], ir: Span, jr: Span, f: impl Fn(usize, f64) -> f64 + Sync) {
-    let s = g.stride();
-    out.par_chunks_mut(s).enumerate().for_each(|(r, row)| {
-        let j = Grid::row_of(r);
-        if j < jr.0 || j > jr.1 {
-            return;
-        }
-        let base = r * s;
-        for k in cols(ir) {
-            row[k] = f(base + k, row[k]);
+    par_rows(g, [out], ir, jr, |r, [o]| {
+        for c in 0..r.n {
+            o[c] = f(r.start + c, o[c]);
         }
     });
 }
@@ -177,17 +166,31 @@ pub fn ordered_sum<const N: usize>(g: &Grid, ir: Span, jr: Span, f: impl Fn(usiz
     total
 }
 
+/// The smaller of two non-negative limiter candidates: one compare-and-select
+/// (`minsd`), where `f64::min` adds NaN handling the limiters do not need (their
+/// arguments are magnitudes of finite differences; a NaN state is caught by the
+/// time step).
+#[inline(always)]
+fn min(a: f64, b: f64) -> f64 {
+    if a < b { a } else { b }
+}
+
+/// The larger of two non-negative limiter candidates (see [`min`]).
+#[inline(always)]
+fn max(a: f64, b: f64) -> f64 {
+    if a > b { a } else { b }
+}
+
 /// Monotonised-central limited slope (van Leer 1977) of a donor value between its
 /// upwind and downwind neighbours, in units of one cell difference.
 #[inline(always)]
 pub fn mc_slope(up: f64, donor: f64, down: f64) -> f64 {
     let a = donor - up;
     let b = down - donor;
-    if a * b <= 0.0 {
-        return 0.0;
-    }
-    let m = (2.0 * a.abs()).min(2.0 * b.abs()).min(0.5 * (a + b).abs());
-    m.copysign(b)
+    // Computed on both sides of the extremum test and selected, so that a row
+    // loop calling this has no data-dependent branch and can be vectorised.
+    let m = min(min(2.0 * a.abs(), 2.0 * b.abs()), 0.5 * (a + b).abs());
+    if a * b <= 0.0 { 0.0 } else { m.copysign(b) }
 }
 
 /// Superbee limited slope (Roe 1985): the most compressive TVD limiter. Used for the
@@ -196,30 +199,7 @@ pub fn mc_slope(up: f64, donor: f64, down: f64) -> f64 {
 pub fn superbee_slope(up: f64, donor: f64, down: f64) -> f64 {
     let a = donor - up;
     let b = down - donor;
-    if a * b <= 0.0 {
-        return 0.0;
-    }
     let (x, y) = (a.abs(), b.abs());
-    (2.0 * x).min(y).max(x.min(2.0 * y)).copysign(b)
-}
-
-/// `outs[n][idx] = f(idx, i, j)[n]` over `ir × jr`, for N arrays at once.
-pub fn par_fill_n<const N: usize>(g: &Grid, outs: [&mut [f64]; N], ir: Span, jr: Span, f: impl Fn(usize, isize, isize) -> [f64; N] + Sync + Send) {
-    let s = g.stride();
-    let mut iters: Vec<std::slice::ChunksMut<'_, f64>> = outs.into_iter().map(|a| a.chunks_mut(s)).collect();
-    let rows: Vec<Vec<&mut [f64]>> = (0..g.rows()).map(|_| iters.iter_mut().map(|it| it.next().expect("padded rows")).collect()).collect();
-    rows.into_par_iter().enumerate().for_each(|(r, mut row)| {
-        let j = Grid::row_of(r);
-        if j < jr.0 || j > jr.1 {
-            return;
-        }
-        let base = r * s;
-        for k in cols(ir) {
-            let i = k as isize - G;
-            let v = f(base + k, i, j);
-            for n in 0..N {
-                row[n][k] = v[n];
-            }
-        }
-    });
+    let m = max(min(2.0 * x, y), min(x, 2.0 * y)).copysign(b);
+    if a * b <= 0.0 { 0.0 } else { m }
 }

@@ -3,9 +3,12 @@
 //!
 //! ```text
 //! eos → viscosity → timestep → pdv_predict → eos(predicted) → [hourglass] → accelerate
-//!     → flux_calc → pdv_correct → advec_cell(x|y) → advec_mom(x|y) → advec_cell(y|x)
-//!     → advec_mom(y|x) → reset_field → [diagnostics]
+//!     → [void_nodes] → flux_calc → pdv_correct → advec_cell(x|y) → advec_mom(x|y)
+//!     → [void_nodes] → advec_cell(y|x) → advec_mom(y|x) → [void_nodes] → reset_field
+//!     → [diagnostics]
 //! ```
+//! (with per-material state, `advec_materials` takes the place of `advec_cell`, and
+//! `void_nodes` gives nodes that hold almost no mass their neighbours' velocity).
 //! Each stage lives in its own file and does one physical thing.
 
 mod accelerate;
@@ -23,6 +26,7 @@ mod pdv;
 pub mod strength_stage;
 mod timestep;
 mod viscosity;
+pub mod void_nodes;
 
 pub use diagnostics::Totals;
 
@@ -60,7 +64,6 @@ pub struct Workspace {
     pub post_vol: Vec<f64>,
     pub cell_a: Vec<f64>,
     pub cell_b: Vec<f64>,
-    pub node_flux: Vec<f64>,
     pub node_mass_post: Vec<f64>,
     pub mom_flux_u: Vec<f64>,
     pub mom_flux_v: Vec<f64>,
@@ -78,7 +81,7 @@ pub struct Workspace {
 
 impl Workspace {
     /// Number of padded arrays the workspace holds (for the bytes-per-cell report).
-    pub const ARRAYS: usize = 21;
+    pub const ARRAYS: usize = 20;
 
     pub fn new(g: &Grid, hourglass: bool) -> Self {
         let n = g.len();
@@ -93,7 +96,6 @@ impl Workspace {
             post_vol: z(),
             cell_a: z(),
             cell_b: z(),
-            node_flux: z(),
             node_mass_post: z(),
             mom_flux_u: z(),
             mom_flux_v: z(),
@@ -157,6 +159,7 @@ pub enum Stage {
     Compaction,
     Strength,
     Tracers,
+    VoidNodes,
 }
 
 impl Stage {
@@ -178,6 +181,7 @@ impl Stage {
             Stage::AdvecMom => "advec_mom",
             Stage::ResetField => "reset_field",
             Stage::Tracers => "tracers",
+            Stage::VoidNodes => "void_nodes",
         }
     }
 }
@@ -186,9 +190,22 @@ impl Stage {
 /// velocities from the corner forces (with the deviatoric stress `dev` where the
 /// scene has strength), wall conditions and node halos, the face volume fluxes, and
 /// the anti-hourglass work when that stage runs.
-fn advance_nodes(g: &Grid, bc: &Boundaries, dt: f64, hourglass: bool, dev: Option<(&[f64], &[f64], &[f64])>, s: &mut State, ws: &mut Workspace) {
+#[allow(clippy::too_many_arguments)]
+fn advance_nodes(
+    g: &Grid,
+    bc: &Boundaries,
+    dt: f64,
+    hourglass: bool,
+    void_mass: f64,
+    dev: Option<(&[f64], &[f64], &[f64])>,
+    s: &mut State,
+    ws: &mut Workspace,
+) {
     let kh = hourglass.then(|| (&ws.kh_x[..], &ws.kh_y[..]));
     accelerate::accelerate_deviatoric(g, dt, &s.density0, &s.pressure, &s.viscosity, kh, dev, &s.xvel0, &s.yvel0, &mut s.xvel1, &mut s.yvel1);
+    if void_mass > 0.0 {
+        void_nodes(g, void_mass, &s.density0, &mut s.xvel1, &mut s.yvel1, ws);
+    }
     bc.enforce_walls(g, &mut s.xvel1, &mut s.yvel1);
     bc.fill_nodes(g, &mut s.xvel1, Component::X);
     bc.fill_nodes(g, &mut s.yvel1, Component::Y);
@@ -196,6 +213,15 @@ fn advance_nodes(g: &Grid, bc: &Boundaries, dt: f64, hourglass: bool, dev: Optio
     if hourglass {
         hourglass::hourglass_work(g, dt, &ws.kh_x, &ws.kh_y, &s.xvel0, &s.yvel0, &s.xvel1, &s.yvel1, &mut ws.hg_work);
     }
+}
+
+/// Stage `void_nodes` (module `void_nodes`): nodes below `void_mass` take their
+/// neighbours' velocity; `rho` are the cell densities the node masses come from.
+fn void_nodes(g: &Grid, void_mass: f64, rho: &[f64], u: &mut Vec<f64>, v: &mut Vec<f64>, ws: &mut Workspace) {
+    void_nodes::node_masses(g, rho, &mut ws.node_mass_post);
+    void_nodes::void_node_velocities(g, void_mass, &ws.node_mass_post, u, v, &mut ws.node_u, &mut ws.node_v);
+    std::mem::swap(u, &mut ws.node_u);
+    std::mem::swap(v, &mut ws.node_v);
 }
 
 /// The stages a cycle with these parameters runs: only what the scene needs.
@@ -217,12 +243,30 @@ pub fn stage_list(params: &Params, mats: Option<&MaterialState>) -> Vec<Stage> {
         stages.push(Stage::Hourglass);
     }
     let advect = if mats.is_some() { Stage::AdvecMaterials } else { Stage::AdvecCell };
-    stages.extend([Stage::Accelerate, Stage::FluxCalc, Stage::PdvCorrect]);
+    stages.push(Stage::Accelerate);
+    if mats.is_some() {
+        stages.push(Stage::VoidNodes);
+    }
+    stages.extend([Stage::FluxCalc, Stage::PdvCorrect]);
     if mats.is_some_and(MaterialState::any_porous) {
         stages.push(Stage::Compaction);
     }
     stages.extend([advect, Stage::AdvecMom, Stage::ResetField]);
     stages
+}
+
+/// The least positive density (kg/m³) of the interior cells; 0 if all are empty.
+fn least_density(g: &Grid, rho: &[f64]) -> f64 {
+    let mut least = f64::INFINITY;
+    for j in 0..g.ny as isize {
+        for i in 0..g.nx as isize {
+            let r = rho[g.c(i, j)];
+            if r > 0.0 && r < least {
+                least = r;
+            }
+        }
+    }
+    if least.is_finite() { least } else { 0.0 }
 }
 
 /// Why a cycle could not be completed.
@@ -290,6 +334,11 @@ pub struct Solver {
     /// The first time step the run took (s), the reference of the relative floor.
     #[serde(default)]
     pub first_dt: Option<f64>,
+    /// Nodes below this mass (kg/m) are void (stage `void_nodes`); 0 without
+    /// per-material state, where no void can open. Not in a checkpoint: it comes
+    /// from the scene's initial state, which a restart sets up afresh.
+    #[serde(skip)]
+    pub void_node_mass: f64,
 }
 
 impl Solver {
@@ -311,6 +360,7 @@ impl Solver {
         bc.enforce_walls(&g, &mut state.xvel0, &mut state.yvel0);
         bc.fill_nodes(&g, &mut state.xvel0, Component::X);
         bc.fill_nodes(&g, &mut state.yvel0, Component::Y);
+        let void_node_mass = if materials.is_some() { void_nodes::void_node_mass(&g, least_density(&g, &state.density0)) } else { 0.0 };
         Self {
             state,
             ws,
@@ -325,6 +375,7 @@ impl Solver {
             cycle_seconds: 0.0,
             mass_outflow: 0.0,
             first_dt: None,
+            void_node_mass,
         }
     }
 
@@ -575,7 +626,7 @@ impl Solver {
             bc.fill_cells(&g, &mut s.soundspeed);
             hourglass::hourglass_modes(&g, p.hourglass, &s.density0, &s.soundspeed, &s.xvel0, &s.yvel0, &mut ws.kh_x, &mut ws.kh_y);
         }
-        advance_nodes(&g, &bc, dt, hourglass, None, s, ws);
+        advance_nodes(&g, &bc, dt, hourglass, 0.0, None, s, ws);
         let work = hourglass.then_some(&ws.hg_work[..]);
         pdv::pdv_correct(&g, &s.density0, &s.energy0, &s.pressure, &s.viscosity, &ws.vol_flux_x, &ws.vol_flux_y, work, &mut s.density1, &mut s.energy1);
         bc.fill_cells(&g, &mut s.density1);
@@ -612,7 +663,7 @@ impl Solver {
             hourglass::hourglass_modes(&g, p.hourglass, &s.density0, &s.soundspeed, &s.xvel0, &s.yvel0, &mut ws.kh_x, &mut ws.kh_y);
         }
         let dev = mats.stress.as_ref().map(|t| (&t.sxx[..], &t.syy[..], &t.sxy[..]));
-        advance_nodes(&g, &bc, dt, hourglass, dev, s, ws);
+        advance_nodes(&g, &bc, dt, hourglass, self.void_node_mass, dev, s, ws);
         if let Some(t) = mats.stress.as_ref() {
             t.work(&g, dt, &s.xvel0, &s.yvel0, &s.xvel1, &s.yvel1, &mut ws.heat);
             if hourglass {
@@ -680,7 +731,15 @@ impl Solver {
         self.mass_outflow += diagnostics::boundary_mass_outflow(&g, dir, &self.ws.mass_flux);
         self.bc.fill_cells(&g, &mut s.density1);
         self.bc.fill_cells(&g, &mut s.energy1);
-        advec_mom::advec_mom(&g, dir, self.params.remap_ke_fix, &s.density1, &mut s.energy1, &mut s.xvel1, &mut s.yvel1, &mut self.ws);
+        let ke_fix = match (self.params.remap_ke_fix, self.materials.is_some()) {
+            (false, _) => advec_mom::KeFix::Off,
+            (true, false) => advec_mom::KeFix::Heat,
+            (true, true) => advec_mom::KeFix::HeatAndRecord,
+        };
+        advec_mom::advec_mom(&g, dir, ke_fix, self.void_node_mass, &s.density1, &mut s.energy1, &mut s.xvel1, &mut s.yvel1, &mut self.ws);
+        if self.void_node_mass > 0.0 {
+            void_nodes(&g, self.void_node_mass, &s.density1, &mut s.xvel1, &mut s.yvel1, &mut self.ws);
+        }
         if self.params.remap_ke_fix {
             if let Some(m) = self.materials.as_mut() {
                 // The same specific heat for every material of the cell.

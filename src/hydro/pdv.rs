@@ -6,17 +6,23 @@
 //! Δt, i.e. the same corner forces and velocities as the momentum update, so the
 //! Lagrangian step conserves total energy exactly ("compatible" update).
 
-use super::kernel::par_fill2;
+use super::kernel::{at4, par_rows};
 use crate::grid::Grid;
 
 /// Half-step predictor: writes ρ¹, e¹ on interior cells.
 #[allow(clippy::too_many_arguments)]
 pub fn pdv_predict(g: &Grid, dt: f64, rho0: &[f64], e0: &[f64], p: &[f64], q: &[f64], u: &[f64], v: &[f64], rho1: &mut [f64], e1: &mut [f64]) {
     let vol = g.cell_volume();
-    par_fill2(g, rho1, e1, (0, g.nx as isize - 1), (0, g.ny as isize - 1), |k, _, _| {
-        let dv = predicted_volume_change(g, dt, u, v, k);
-        let m = rho0[k] * vol;
-        (m / (vol + dv), e0[k] - (p[k] + q[k]) * dv / m)
+    let s = g.stride() as isize;
+    par_rows(g, [rho1, e1], (0, g.nx as isize - 1), (0, g.ny as isize - 1), |r, [rho_new, e_new]| {
+        let (r0, e_old, p0, q0) = (r.at(rho0, 0), r.at(e0, 0), r.at(p, 0), r.at(q, 0));
+        let (uc, vc) = (r.cell_corners(u, s), r.cell_corners(v, s));
+        for c in 0..r.n {
+            let dv = half_step_volume_change(g, dt, at4(&uc, c), at4(&vc, c));
+            let m = r0[c] * vol;
+            rho_new[c] = m / (vol + dv);
+            e_new[c] = e_old[c] - (p0[c] + q0[c]) * dv / m;
+        }
     });
 }
 
@@ -36,11 +42,18 @@ pub fn pdv_correct(
     e1: &mut [f64],
 ) {
     let vol = g.cell_volume();
-    par_fill2(g, rho1, e1, (0, g.nx as isize - 1), (0, g.ny as isize - 1), |k, _, _| {
-        let dv = flux_volume_change(g, vol_flux_x, vol_flux_y, k);
-        let m = rho0[k] * vol;
-        let work = hg_work.map_or(0.0, |w| w[k]);
-        (m / (vol + dv), e0[k] + (work - (p[k] + q[k]) * dv) / m)
+    let s = g.stride() as isize;
+    par_rows(g, [rho1, e1], (0, g.nx as isize - 1), (0, g.ny as isize - 1), |r, [rho_new, e_new]| {
+        let (r0, e_old, p0, q0) = (r.at(rho0, 0), r.at(e0, 0), r.at(p, 0), r.at(q, 0));
+        let (fx0, fx1, fy0, fy1) = (r.at(vol_flux_x, 0), r.at(vol_flux_x, 1), r.at(vol_flux_y, 0), r.at(vol_flux_y, s));
+        let work = hg_work.map(|w| r.at(w, 0));
+        for c in 0..r.n {
+            let dv = (fx1[c] - fx0[c]) + (fy1[c] - fy0[c]);
+            let m = r0[c] * vol;
+            let w = work.map_or(0.0, |w| w[c]);
+            rho_new[c] = m / (vol + dv);
+            e_new[c] = e_old[c] + (w - (p0[c] + q0[c]) * dv) / m;
+        }
     });
 }
 
@@ -50,7 +63,13 @@ pub fn pdv_correct(
 pub fn predicted_volume_change(g: &Grid, dt: f64, u: &[f64], v: &[f64], k: usize) -> f64 {
     let s = g.stride();
     let (ll, lr, ul, ur) = (k, k + 1, k + s, k + s + 1);
-    0.5 * dt * (0.5 * g.dy * ((u[lr] + u[ur]) - (u[ll] + u[ul])) + 0.5 * g.dx * ((v[ul] + v[ur]) - (v[ll] + v[lr])))
+    half_step_volume_change(g, dt, [u[ll], u[lr], u[ul], u[ur]], [v[ll], v[lr], v[ul], v[ur]])
+}
+
+/// [`predicted_volume_change`] from the corner velocities (ll, lr, ul, ur).
+#[inline(always)]
+pub fn half_step_volume_change(g: &Grid, dt: f64, [ull, ulr, uul, uur]: [f64; 4], [vll, vlr, vul, vur]: [f64; 4]) -> f64 {
+    0.5 * dt * (0.5 * g.dy * ((ulr + uur) - (ull + uul)) + 0.5 * g.dx * ((vul + vur) - (vll + vlr)))
 }
 
 /// Full-step volume change of cell `k` from the face volume fluxes (the same

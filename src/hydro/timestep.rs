@@ -4,32 +4,36 @@
 //! Q = c1 c + c2 L |min(0, ∇·u)| (Benson 1992), |u|, |v| the largest node speeds of
 //! the cell. The cycle then applies the growth cap and the end-time clip.
 
-use super::viscosity::divergence;
+use super::kernel::{Row, at4};
+use super::viscosity::corner_divergence;
 use crate::grid::Grid;
 use rayon::prelude::*;
 
 /// The smallest stable time step over interior cells and the cell that sets it.
 pub fn cfl_limit(g: &Grid, cfl: f64, c1: f64, c2: f64, c: &[f64], u: &[f64], v: &[f64]) -> (f64, (isize, isize)) {
     let l = (g.dx * g.dy).sqrt();
-    let s = g.stride();
+    let s = g.stride() as isize;
     let best = (0..g.ny as isize)
         .into_par_iter()
         .map(|j| {
             let mut best = (f64::INFINITY, (0isize, j));
-            for i in 0..g.nx as isize {
-                let k = g.idx(i, j);
-                let umax = u[k].abs().max(u[k + 1].abs()).max(u[k + s].abs()).max(u[k + s + 1].abs());
-                let vmax = v[k].abs().max(v[k + 1].abs()).max(v[k + s].abs()).max(v[k + s + 1].abs());
-                let q = c1 * c[k] + c2 * l * (-divergence(g, k, u, v)).max(0.0);
-                let sig = q + (q * q + c[k] * c[k]).sqrt();
+            let r = Row { start: g.idx(0, j), n: g.nx, j, i0: 0 };
+            let (uc, vc, cs) = (r.cell_corners(u, s), r.cell_corners(v, s), r.at(c, 0));
+            for k in 0..r.n {
+                let [ull, ulr, uul, uur] = at4(&uc, k);
+                let [vll, vlr, vul, vur] = at4(&vc, k);
+                let umax = ull.abs().max(ulr.abs()).max(uul.abs()).max(uur.abs());
+                let vmax = vll.abs().max(vlr.abs()).max(vul.abs()).max(vur.abs());
+                let q = c1 * cs[k] + c2 * l * (-corner_divergence(g, at4(&uc, k), at4(&vc, k))).max(0.0);
+                let sig = q + (q * q + cs[k] * cs[k]).sqrt();
                 let dt = cfl * (g.dx / (umax + sig)).min(g.dy / (vmax + sig));
                 // A non-finite state gives a NaN limit: keep it (and its cell), so the
                 // cycle stops with an error instead of stepping over it.
                 if dt.is_nan() {
-                    return (f64::NAN, (i, j));
+                    return (f64::NAN, (k as isize, j));
                 }
                 if dt < best.0 {
-                    best = (dt, (i, j));
+                    best = (dt, (k as isize, j));
                 }
             }
             best
