@@ -222,7 +222,11 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
             // at the next compression.
             let (vf, fv, a, ev, rho) = (&mats.vf1[m], &mats.vflux[di][m], &mats.alpha1[m], &mats.epsv1[m], &mats.rho1[m]);
             let donor = |f: usize| if fv[f] > 0.0 { f - du } else { f };
-            let w = |k: usize| rho[k] * ev[k].exp();
+            // W of every cell the update reads (its own and the donors one cell
+            // along), once: three `exp` per cell otherwise.
+            let (wr, wj) = spans(dir, (-1, na), (0, nc - 1));
+            par_fill(g, t2, wr, wj, |k, _, _| rho[k] * ev[k].exp());
+            let w = |k: usize| t2[k];
             par_fill_n(g, [&mut *t3, &mut *t4], ir, jr2, |k, _, _| {
                 let v_pre = vf[k] * pre[k];
                 let v = v_pre + fv[k] - fv[k + du];

@@ -42,7 +42,17 @@ pub fn softening_factor(t: f64, p: f64, params: &StrengthParams) -> f64 {
     if t <= 0.0 {
         return 1.0;
     }
-    (params.softening_xi * (tm / t - 1.0)).tanh().clamp(0.0, 1.0)
+    tanh_nonnegative(params.softening_xi * (tm / t - 1.0)).clamp(0.0, 1.0)
+}
+
+/// tanh x for x ≥ 0, as 1 − 2/(e^{2x} + 1) from x = 0.5 on: one `exp`, where
+/// libm's `tanh` takes the slower `expm1` path (the factor is evaluated in every
+/// strong cell of every cycle). Within a few ulp of `tanh` there, exactly 1 beyond
+/// x ≈ 19 as `tanh` is; below 0.5, where the subtraction would cancel, `tanh`
+/// itself. NaN gives NaN.
+#[inline]
+pub fn tanh_nonnegative(x: f64) -> f64 {
+    if x < 0.5 { x.tanh() } else { 1.0 - 2.0 / ((2.0 * x).exp() + 1.0) }
 }
 
 #[cfg(test)]
@@ -55,6 +65,20 @@ mod tests {
         assert_eq!(melt_temperature(0.0, &p), 1373.0);
         assert_eq!(melt_temperature(-5e9, &p), 1373.0);
         assert!(melt_temperature(1e9, &p) > 1373.0);
+    }
+
+    #[test]
+    fn tanh_nonnegative_matches_libm_tanh() {
+        let ulp = |x: f64| x.abs() * f64::EPSILON;
+        let mut x = 0.0;
+        while x < 40.0 {
+            let (fast, exact) = (tanh_nonnegative(x), x.tanh());
+            assert!((fast - exact).abs() <= 4.0 * ulp(exact), "x = {x}: {fast} against {exact}");
+            x += 1e-3;
+        }
+        assert_eq!(tanh_nonnegative(19.5), 1.0);
+        assert_eq!(tanh_nonnegative(1e6), 1.0);
+        assert!(tanh_nonnegative(f64::NAN).is_nan());
     }
 
     #[test]
