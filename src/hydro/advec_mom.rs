@@ -62,11 +62,13 @@ pub fn advec_mom(
     let mpost = &ws.node_mass_post[..];
     let (u, v) = (&**xvel, &**yvel);
 
-    // Both components' momentum and KE fluxes in one pass. The donor, upwind and
-    // downwind nodes of a dual face are selected, not branched to, so the row
-    // loop has no data-dependent jumps.
+    // Both components' face values in one pass. The donor, upwind and downwind
+    // nodes of a dual face are selected, not branched to, so the row loop has no
+    // data-dependent jumps. Only the face values are stored: the momentum and KE
+    // fluxes are their products with the dual-face mass flux, which the update
+    // computes anyway (two arrays to write and read instead of four).
     let (ir, jr) = spans(dir, (-1, na), (0, nc));
-    par_rows(g, [&mut ws.mom_flux_u, &mut ws.mom_flux_v, &mut ws.ke_flux_u, &mut ws.ke_flux_v], ir, jr, |r, [mu, mv, ku, kv]| {
+    par_rows(g, [&mut ws.face_u, &mut ws.face_v], ir, jr, |r, [fu, fv]| {
         let flux = DualFlux::new(&r, mf, d, a);
         let (m0, m1) = (r.at(mpost, 0), r.at(mpost, d));
         let u_ = [r.at(u, -d), r.at(u, 0), r.at(u, d), r.at(u, 2 * d)];
@@ -76,29 +78,26 @@ pub fn advec_mom(
             let fwd = f >= 0.0;
             let m_dn = if fwd { m0[c] } else { m1[c] };
             let sigma = if m_dn > 0.0 { (f.abs() / m_dn).min(1.0) } else { 1.0 };
-            let fu = upwind_face_value(fwd, u_[0][c], u_[1][c], u_[2][c], u_[3][c], sigma);
-            let fv = upwind_face_value(fwd, v_[0][c], v_[1][c], v_[2][c], v_[3][c], sigma);
-            mu[c] = f * fu;
-            mv[c] = f * fv;
-            ku[c] = 0.5 * f * fu * fu;
-            kv[c] = 0.5 * f * fv * fv;
+            fu[c] = upwind_face_value(fwd, u_[0][c], u_[1][c], u_[2][c], u_[3][c], sigma);
+            fv[c] = upwind_face_value(fwd, v_[0][c], v_[1][c], v_[2][c], v_[3][c], sigma);
         }
     });
 
     // New node velocities, and the KE the remap lost against a conservative
     // advection of KE with the same face values. The node mass before the sweep
     // follows from the one after it and the dual-face fluxes.
-    let (mu, mv, ku, kv) = (&ws.mom_flux_u[..], &ws.mom_flux_v[..], &ws.ke_flux_u[..], &ws.ke_flux_v[..]);
+    let (fu, fv) = (&ws.face_u[..], &ws.face_v[..]);
     let (ir, jr) = spans(dir, (0, na), (0, nc));
     par_rows(g, [&mut ws.node_u, &mut ws.node_v, &mut ws.ke_loss], ir, jr, |r, [nu, nv, kl]| {
         let (m_post, flux) = (r.at(mpost, 0), DualFlux::new(&r, mf, d, a));
-        let (u0, mu_in, mu_out, ku_in, ku_out) = (r.at(u, 0), r.at(mu, -d), r.at(mu, 0), r.at(ku, -d), r.at(ku, 0));
-        let (v0, mv_in, mv_out, kv_in, kv_out) = (r.at(v, 0), r.at(mv, -d), r.at(mv, 0), r.at(kv, -d), r.at(kv, 0));
+        let (u0, fu_in, fu_out) = (r.at(u, 0), r.at(fu, -d), r.at(fu, 0));
+        let (v0, fv_in, fv_out) = (r.at(v, 0), r.at(fv, -d), r.at(fv, 0));
         for c in 0..r.n {
             let mp = m_post[c];
-            let m_pre = mp - flux.inward(c) + flux.out(c);
-            let (xu, lu) = node_update(m_pre, mp, u0[c], mu_in[c], mu_out[c], ku_in[c], ku_out[c]);
-            let (xv, lv) = node_update(m_pre, mp, v0[c], mv_in[c], mv_out[c], kv_in[c], kv_out[c]);
+            let (f_in, f_out) = (flux.inward(c), flux.out(c));
+            let m_pre = mp - f_in + f_out;
+            let (xu, lu) = node_update(m_pre, mp, u0[c], [f_in, f_out], [fu_in[c], fu_out[c]]);
+            let (xv, lv) = node_update(m_pre, mp, v0[c], [f_in, f_out], [fv_in[c], fv_out[c]]);
             let empty = mp <= 0.0;
             nu[c] = if empty { 0.0 } else { xu };
             nv[c] = if empty { 0.0 } else { xv };
@@ -158,11 +157,14 @@ fn upwind_face_value(fwd: bool, w_m1: f64, w_0: f64, w_1: f64, w_2: f64, sigma: 
     dn + 0.5 * (1.0 - sigma) * mc_slope(up, dn, dw)
 }
 
-/// New velocity component of a node from its old value `w`, the momentum fluxes
-/// in and out, and the KE the sweep lost on it against a conservative advection
-/// of KE with the same face values (`ke_in`, `ke_out`).
+/// New velocity component of a node from its old value `w`, the mass fluxes
+/// through its dual faces in and out (`f`) and the component's face values there
+/// (`w_face`), and the KE the sweep lost on it against a conservative advection of
+/// KE with the same face values: momentum flux f·w_f, KE flux ½ f·w_f².
 #[inline(always)]
-fn node_update(m_pre: f64, m_post: f64, w: f64, mom_in: f64, mom_out: f64, ke_in: f64, ke_out: f64) -> (f64, f64) {
+fn node_update(m_pre: f64, m_post: f64, w: f64, f: [f64; 2], w_face: [f64; 2]) -> (f64, f64) {
+    let (mom_in, mom_out) = (f[0] * w_face[0], f[1] * w_face[1]);
+    let (ke_in, ke_out) = (0.5 * f[0] * w_face[0] * w_face[0], 0.5 * f[1] * w_face[1] * w_face[1]);
     let new = (w * m_pre + mom_in - mom_out) / m_post;
     let ke_conservative = 0.5 * m_pre * w * w + ke_in - ke_out;
     (new, ke_conservative - 0.5 * m_post * new * new)

@@ -65,15 +65,14 @@ pub struct Workspace {
     pub cell_a: Vec<f64>,
     pub cell_b: Vec<f64>,
     pub node_mass_post: Vec<f64>,
-    pub mom_flux_u: Vec<f64>,
-    pub mom_flux_v: Vec<f64>,
+    /// Face values of u and v on the dual faces of the momentum sweep.
+    pub face_u: Vec<f64>,
+    pub face_v: Vec<f64>,
     pub node_u: Vec<f64>,
     pub node_v: Vec<f64>,
     pub kh_x: Vec<f64>,
     pub kh_y: Vec<f64>,
     pub hg_work: Vec<f64>,
-    pub ke_flux_u: Vec<f64>,
-    pub ke_flux_v: Vec<f64>,
     pub ke_loss: Vec<f64>,
     /// Specific heat (J/kg) the DeBar fix added to each cell in the last sweep.
     pub heat: Vec<f64>,
@@ -81,7 +80,7 @@ pub struct Workspace {
 
 impl Workspace {
     /// Number of padded arrays the workspace holds (for the bytes-per-cell report).
-    pub const ARRAYS: usize = 20;
+    pub const ARRAYS: usize = 18;
 
     pub fn new(g: &Grid, hourglass: bool) -> Self {
         let n = g.len();
@@ -97,15 +96,13 @@ impl Workspace {
             cell_a: z(),
             cell_b: z(),
             node_mass_post: z(),
-            mom_flux_u: z(),
-            mom_flux_v: z(),
+            face_u: z(),
+            face_v: z(),
             node_u: z(),
             node_v: z(),
             kh_x: opt(),
             kh_y: opt(),
             hg_work: opt(),
-            ke_flux_u: z(),
-            ke_flux_v: z(),
             ke_loss: z(),
             heat: z(),
         }
