@@ -546,7 +546,10 @@ impl Solver {
             if let Some(mut st) = m.stress.take() {
                 let g = self.state.grid.clone();
                 st.update(&g, dt, m, &self.state.xvel0, &self.state.yvel0);
-                for a in [&mut st.sxx, &mut st.syy, &mut st.sxy, &mut st.szz] {
+                // Damage and plastic strain too: the update writes interior cells
+                // into scratch arrays, whose ghost cells hold whatever field they
+                // held before, and the remap reads the ghosts as inflow donors.
+                for a in [&mut st.sxx, &mut st.syy, &mut st.sxy, &mut st.szz, &mut st.damage, &mut st.plastic] {
                     self.bc.fill_cells(&g, a);
                 }
                 m.stress = Some(st);

@@ -114,15 +114,15 @@ impl StressState {
     pub fn advect(&mut self, g: &Grid, d: isize, mass_flux: &[f64], rho_post: &[f64], post: &[f64]) {
         let du = d as usize;
         let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
-        let [t0, t1, t2, t3, t4, _] = &mut self.tmp;
+        let [t0, t1, t2, t3, t4, t5] = &mut self.tmp;
         {
             let q = [&self.sxx, &self.syy, &self.sxy, &self.damage, &self.plastic];
             let donor = |f: usize| if mass_flux[f] > 0.0 { f - du } else { f };
-            par_fill_n(g, [&mut *t0, &mut *t1, &mut *t2, &mut *t3, &mut *t4], all.0, all.1, |k, _, _| {
+            par_fill_n(g, [&mut *t0, &mut *t1, &mut *t2, &mut *t3, &mut *t4, &mut *t5], all.0, all.1, |k, _, _| {
                 let m_post = rho_post[k] * post[k];
                 let m_pre = m_post - (mass_flux[k] - mass_flux[k + du]);
                 let (din, dout) = (donor(k), donor(k + du));
-                let mut out = [0.0; 5];
+                let mut out = [0.0, 0.0, 0.0, 0.0, 0.0, -0.0];
                 if m_post <= 0.0 {
                     return out;
                 }
@@ -130,6 +130,8 @@ impl StressState {
                     out[n] = (a[k] * m_pre + mass_flux[k] * a[din] - mass_flux[k + du] * a[dout]) / m_post;
                 }
                 out[3] = out[3].clamp(0.0, 1.0);
+                // Deviatoric: traceless after the remap.
+                out[5] = -(out[0] + out[1]);
                 out
             });
         }
@@ -138,13 +140,7 @@ impl StressState {
         std::mem::swap(&mut self.sxy, t2);
         std::mem::swap(&mut self.damage, t3);
         std::mem::swap(&mut self.plastic, t4);
-        // Deviatoric: traceless after the remap.
-        for j in 0..g.ny as isize {
-            for i in 0..g.nx as isize {
-                let k = g.c(i, j);
-                self.szz[k] = -(self.sxx[k] + self.syy[k]);
-            }
-        }
+        std::mem::swap(&mut self.szz, t5);
     }
 
     /// Tension cut-off of material `m` in cell `k` from its strength (PHYSICS.md §4.6).
