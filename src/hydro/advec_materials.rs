@@ -8,7 +8,7 @@
 
 use super::advec_cell::{donor_cells, extents, spans, sweep_volumes};
 use super::interface::{HalfPlane, youngs_normal};
-use super::kernel::{par_fill, par_fill_n, superbee_slope};
+use super::kernel::{par_fill, par_fill_n, par_rows, superbee_slope};
 use super::materials::{F_EPS, MaterialState};
 use super::{Direction, Workspace};
 use crate::grid::{GHOST, Grid};
@@ -36,10 +36,20 @@ fn reconstruct(g: &Grid, mats: &mut MaterialState) {
         if j < jr.0 || j > jr.1 {
             return;
         }
-        for i in ir.0..=ir.1 {
-            let k = g.idx(i, j);
-            let present = (0..phases).filter(|&n| phase_fraction(vf, n, k) > F_EPS).count();
-            row[(i + gi) as usize] = u8::from(present > 1);
+        // The row of every material's fractions, and the void as what they leave.
+        let mut w: [&[f64]; MAX_PHASES] = [&[]; MAX_PHASES];
+        for (n, v) in vf.iter().enumerate() {
+            w[n] = &v[r * s..(r + 1) * s];
+        }
+        let w = &w[..phases - 1];
+        for c in (ir.0 + gi) as usize..=(ir.1 + gi) as usize {
+            let (mut present, mut total) = (0u32, 0.0);
+            for f in w.iter().map(|w| w[c]) {
+                present += u32::from(f > F_EPS);
+                total += f;
+            }
+            present += u32::from((1.0 - total).max(0.0) > F_EPS);
+            row[c] = u8::from(present > 1);
         }
     });
     let mixed = &mats.mixed;
@@ -204,12 +214,38 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
 
     // Per-material update of volume, mass and energy on interior cells.
     let post = &ws.post_vol;
-    let du = d as usize;
     let (ir, jr2) = spans(dir, (0, na - 1), (0, nc - 1));
     for m in 0..mats.count() {
-        let [t0, t1, t2, t3, t4] = &mut mats.tmp;
         let porous = mats.porosity[m].is_some();
         if porous {
+            // W of every cell the update reads (its own and the donors one cell
+            // along), once: three `exp` per cell otherwise.
+            let (rho, ev) = (&mats.rho1[m], &mats.epsv1[m]);
+            let (wr, wj) = spans(dir, (-1, na), (0, nc - 1));
+            par_fill(g, &mut ws.cell_a, wr, wj, |k, _, _| rho[k] * ev[k].exp());
+        }
+        let [t0, t1, t2, t3, t4] = &mut mats.tmp;
+        let (vf, rho, e) = (&mats.vf1[m][..], &mats.rho1[m][..], &mats.e1[m][..]);
+        let (fv, fm, fe) = (&mats.vflux[di][m][..], &mats.mflux[m][..], &mats.eflux[m][..]);
+        let (a, ev, w) = (&mats.alpha1[m][..], &mats.epsv1[m][..], &ws.cell_a[..]);
+        let outs = [&mut t0[..], &mut t1[..], &mut t2[..], &mut t3[..], &mut t4[..]];
+        par_rows(g, outs, ir, jr2, |r, [vf_new, rho_new, e_new, a_new, ev_new]| {
+            let (vf, rho, e, pre, post) = (r.at(vf, 0), r.at(rho, 0), r.at(e, 0), r.at(pre, 0), r.at(post, 0));
+            let (fv_in, fv_out, fm_in, fm_out, fe_in, fe_out) = (r.at(fv, 0), r.at(fv, d), r.at(fm, 0), r.at(fm, d), r.at(fe, 0), r.at(fe, d));
+            for c in 0..r.n {
+                let v_pre = vf[c] * pre[c];
+                let m_pre = rho[c] * v_pre;
+                let v = v_pre + fv_in[c] - fv_out[c];
+                let mass = m_pre + fm_in[c] - fm_out[c];
+                let en = e[c] * m_pre + fe_in[c] - fe_out[c];
+                // Only a round-off negative remainder is dropped; tiny fractions are
+                // kept (they are inert: the EOS skips fractions below F_EPS), so
+                // volume and mass are conserved to round-off.
+                (vf_new[c], rho_new[c], e_new[c]) = if v <= 0.0 || mass <= 0.0 { (0.0, rho[c], e[c]) } else { (v / post[c], mass / v, en / mass) };
+            }
+            if !porous {
+                return;
+            }
             // Distension and volumetric strain move with the material at donor values,
             // in the forms that mix exactly: the solid volume fraction 1/α by volume
             // (it conserves the matrix volume, so α stays within [1, α0]), and the
@@ -220,53 +256,26 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
             // compression. A mixture of two states on the (concave) master curve lies
             // on its less compacted side; `EpsAlpha::update` returns it to the curve
             // at the next compression.
-            let (vf, fv, a, ev, rho) = (&mats.vf1[m], &mats.vflux[di][m], &mats.alpha1[m], &mats.epsv1[m], &mats.rho1[m]);
-            let donor = |f: usize| if fv[f] > 0.0 { f - du } else { f };
-            // W of every cell the update reads (its own and the donors one cell
-            // along), once: three `exp` per cell otherwise.
-            let (wr, wj) = spans(dir, (-1, na), (0, nc - 1));
-            par_fill(g, t2, wr, wj, |k, _, _| rho[k] * ev[k].exp());
-            let w = |k: usize| t2[k];
-            par_fill_n(g, [&mut *t3, &mut *t4], ir, jr2, |k, _, _| {
-                let v_pre = vf[k] * pre[k];
-                let v = v_pre + fv[k] - fv[k + du];
-                if v <= 0.0 {
-                    return [a[k], w(k)];
-                }
-                let (din, dout) = (donor(k), donor(k + du));
-                let solid = (v_pre / a[k] + fv[k] / a[din] - fv[k + du] / a[dout]) / v;
-                let w_new = (w(k) * v_pre + fv[k] * w(din) - fv[k + du] * w(dout)) / v;
-                [(1.0 / solid).max(1.0), w_new]
-            });
-            std::mem::swap(&mut mats.alpha1[m], t3);
-        }
-        {
-            let (vf, rho, e) = (&mats.vf1[m], &mats.rho1[m], &mats.e1[m]);
-            let (fv, fm, fe) = (&mats.vflux[di][m], &mats.mflux[m], &mats.eflux[m]);
-            par_fill_n(g, [&mut *t0, &mut *t1, &mut *t2], ir, jr2, |k, _, _| {
-                let v_pre = vf[k] * pre[k];
-                let m_pre = rho[k] * v_pre;
-                let v = v_pre + fv[k] - fv[k + du];
-                let mass = m_pre + fm[k] - fm[k + du];
-                let en = e[k] * m_pre + fe[k] - fe[k + du];
-                // Only a round-off negative remainder is dropped; tiny fractions are
-                // kept (they are inert: the EOS skips fractions below F_EPS), so
-                // volume and mass are conserved to round-off.
-                if v <= 0.0 || mass <= 0.0 {
-                    return [0.0, rho[k], e[k]];
-                }
-                [v / post[k], mass / v, en / mass]
-            });
-        }
+            let (a, ev, w) = ([r.at(a, -d), r.at(a, 0), r.at(a, d)], r.at(ev, 0), [r.at(w, -d), r.at(w, 0), r.at(w, d)]);
+            for c in 0..r.n {
+                let v_pre = vf[c] * pre[c];
+                let v = v_pre + fv_in[c] - fv_out[c];
+                let (from_behind, to_ahead) = (fv_in[c] > 0.0, fv_out[c] > 0.0);
+                let donors = |x: [&[f64]; 3]| (if from_behind { x[0][c] } else { x[1][c] }, if to_ahead { x[1][c] } else { x[2][c] });
+                let ((a_in, a_out), (w_in, w_out)) = (donors(a), donors(w));
+                let solid = (v_pre / a[1][c] + fv_in[c] / a_in - fv_out[c] / a_out) / v;
+                let w_mixed = (w[1][c] * v_pre + fv_in[c] * w_in - fv_out[c] * w_out) / v;
+                let (alpha, w_new) = if v <= 0.0 { (a[1][c], w[1][c]) } else { ((1.0 / solid).max(1.0), w_mixed) };
+                a_new[c] = alpha;
+                ev_new[c] = if rho_new[c] > 0.0 && w_new > 0.0 { (w_new / rho_new[c]).ln() } else { ev[c] };
+            }
+        });
         std::mem::swap(&mut mats.vf1[m], t0);
         std::mem::swap(&mut mats.rho1[m], t1);
         std::mem::swap(&mut mats.e1[m], t2);
         if porous {
-            let [_, _, _, t3, t4] = &mut mats.tmp;
-            let (rho, ev_old) = (&mats.rho1[m], &mats.epsv1[m]);
-            let w = &*t4;
-            par_fill(g, t3, ir, jr2, |k, _, _| if rho[k] > 0.0 && w[k] > 0.0 { (w[k] / rho[k]).ln() } else { ev_old[k] });
-            std::mem::swap(&mut mats.epsv1[m], t3);
+            std::mem::swap(&mut mats.alpha1[m], t3);
+            std::mem::swap(&mut mats.epsv1[m], t4);
         }
     }
     mats.means_level1(g, rho_cell, e_cell);
