@@ -49,10 +49,13 @@ impl Boundaries {
                 a[g.c(nx - 1 + k, j)] = a[g.c(cell_src(self.x_high, k, nx, false), j)];
             }
         }
-        for i in -GI..nx + GI {
-            for k in 1..=GI {
-                a[g.c(i, -k)] = a[g.c(i, cell_src(self.y_low, k, ny, true))];
-                a[g.c(i, ny - 1 + k)] = a[g.c(i, cell_src(self.y_high, k, ny, false))];
+        // Whole ghost rows (their ghost columns included) as contiguous copies, in
+        // the order of k: a source row that is itself a ghost row on a grid of fewer
+        // than GHOST rows is then already filled, as cell by cell.
+        let width = (nx + 2 * GI) as usize;
+        for k in 1..=GI {
+            for (dst, src) in [(-k, cell_src(self.y_low, k, ny, true)), (ny - 1 + k, cell_src(self.y_high, k, ny, false))] {
+                a.copy_within(g.c(-GI, src)..g.c(-GI, src) + width, g.c(-GI, dst));
             }
         }
     }
