@@ -3,7 +3,7 @@
 //! outwards with (Δy/2, Δx/2)·P; a node gathers the forces of its four cells, so
 //! the loop is race-free. The nodal mass is a quarter of each cell's mass.
 
-use super::kernel::{par_fill2, par_rows};
+use super::kernel::par_rows;
 use crate::grid::Grid;
 
 /// u¹ = u⁰ + Δt F / M on nodes `0..=nx × 0..=ny`; `kh` adds anti-hourglass forces.
@@ -53,21 +53,27 @@ pub fn accelerate_deviatoric(
     let Some((sxx, syy, sxy)) = dev else {
         return accelerate(g, dt, rho0, p, q, kh, u0, v0, u1, v1);
     };
-    let s = g.stride();
+    let si = g.stride() as isize;
     let vol = g.cell_volume();
     let (hx, hy) = (0.5 * g.dy, 0.5 * g.dx);
-    par_fill2(g, u1, v1, (0, g.nx as isize), (0, g.ny as isize), |k, _, _| {
-        let (sw, se, nw, ne) = (k - s - 1, k - s, k - 1, k);
-        let m = 0.25 * vol * ((rho0[sw] + rho0[se]) + (rho0[nw] + rho0[ne]));
-        // σ_xx = −(P + q) + s_xx, σ_yy = −(P + q) + s_yy, σ_xy = s_xy.
-        let sx = |c: usize| sxx[c] - (p[c] + q[c]);
-        let sy = |c: usize| syy[c] - (p[c] + q[c]);
-        let mut fx = hx * ((sx(ne) + sx(se)) - (sx(nw) + sx(sw))) + hy * ((sxy[ne] + sxy[nw]) - (sxy[sw] + sxy[se]));
-        let mut fy = hy * ((sy(ne) + sy(nw)) - (sy(sw) + sy(se))) + hx * ((sxy[ne] + sxy[se]) - (sxy[nw] + sxy[sw]));
-        if let Some((kx, ky)) = kh {
-            fx += (kx[nw] + kx[se]) - (kx[ne] + kx[sw]);
-            fy += (ky[nw] + ky[se]) - (ky[ne] + ky[sw]);
+    par_rows(g, [u1, v1], (0, g.nx as isize), (0, g.ny as isize), |r, [u_new, v_new]| {
+        let (rc, pc, qc) = (r.node_cells(rho0, si), r.node_cells(p, si), r.node_cells(q, si));
+        let (xx, yy, xy) = (r.node_cells(sxx, si), r.node_cells(syy, si), r.node_cells(sxy, si));
+        let khc = kh.map(|(kx, ky)| (r.node_cells(kx, si), r.node_cells(ky, si)));
+        let (u_old, v_old) = (r.at(u0, 0), r.at(v0, 0));
+        for c in 0..r.n {
+            let [sw, se, nw, ne] = [0, 1, 2, 3];
+            let m = 0.25 * vol * ((rc[sw][c] + rc[se][c]) + (rc[nw][c] + rc[ne][c]));
+            // σ_xx = −(P + q) + s_xx, σ_yy = −(P + q) + s_yy, σ_xy = s_xy.
+            let sx = |n: usize| xx[n][c] - (pc[n][c] + qc[n][c]);
+            let sy = |n: usize| yy[n][c] - (pc[n][c] + qc[n][c]);
+            let mut fx = hx * ((sx(ne) + sx(se)) - (sx(nw) + sx(sw))) + hy * ((xy[ne][c] + xy[nw][c]) - (xy[sw][c] + xy[se][c]));
+            let mut fy = hy * ((sy(ne) + sy(nw)) - (sy(sw) + sy(se))) + hx * ((xy[ne][c] + xy[se][c]) - (xy[nw][c] + xy[sw][c]));
+            if let Some((kx, ky)) = &khc {
+                fx += (kx[nw][c] + kx[se][c]) - (kx[ne][c] + kx[sw][c]);
+                fy += (ky[nw][c] + ky[se][c]) - (ky[ne][c] + ky[sw][c]);
+            }
+            (u_new[c], v_new[c]) = if m > 0.0 { (u_old[c] + dt * fx / m, v_old[c] + dt * fy / m) } else { (0.0, 0.0) };
         }
-        if m > 0.0 { (u0[k] + dt * fx / m, v0[k] + dt * fy / m) } else { (0.0, 0.0) }
     });
 }

@@ -8,7 +8,7 @@
 //! power s:ε̇ of the step goes to heat in `pdv_correct` (all of it, as in iSALE), and
 //! the nodal forces take −(P + q) I + s.
 
-use super::kernel::{par_fill_n, par_rows};
+use super::kernel::par_fill_n;
 use super::materials::{F_EPS, MaterialState};
 use crate::grid::Grid;
 use crate::strength::{self, Deviator, StrengthParams};
@@ -112,31 +112,29 @@ impl StressState {
     /// Remap of the cell stress, damage and plastic strain with the sweep's total
     /// mass flux (donor values): specific quantities carried by mass.
     pub fn advect(&mut self, g: &Grid, d: isize, mass_flux: &[f64], rho_post: &[f64], post: &[f64]) {
+        let du = d as usize;
         let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
         let [t0, t1, t2, t3, t4, t5] = &mut self.tmp;
-        let q = [&self.sxx[..], &self.syy[..], &self.sxy[..], &self.damage[..], &self.plastic[..]];
-        let outs = [&mut t0[..], &mut t1[..], &mut t2[..], &mut t3[..], &mut t4[..], &mut t5[..]];
-        par_rows(g, outs, all.0, all.1, |r, [sxx, syy, sxy, dmg, pl, szz]| {
-            let (rho, vol, f_in, f_out) = (r.at(rho_post, 0), r.at(post, 0), r.at(mass_flux, 0), r.at(mass_flux, d));
-            // Each field's windows at the cell behind, the cell, and the cell ahead.
-            let w = q.map(|a| [r.at(a, -d), r.at(a, 0), r.at(a, d)]);
-            for c in 0..r.n {
-                let m_post = rho[c] * vol[c];
-                let m_pre = m_post - (f_in[c] - f_out[c]);
-                let (from_behind, to_ahead) = (f_in[c] > 0.0, f_out[c] > 0.0);
-                let remapped = |[behind, here, ahead]: [&[f64]; 3]| {
-                    let donor_in = if from_behind { behind[c] } else { here[c] };
-                    let donor_out = if to_ahead { here[c] } else { ahead[c] };
-                    let x = (here[c] * m_pre + f_in[c] * donor_in - f_out[c] * donor_out) / m_post;
-                    if m_post > 0.0 { x } else { 0.0 }
-                };
-                (sxx[c], syy[c], sxy[c]) = (remapped(w[0]), remapped(w[1]), remapped(w[2]));
-                dmg[c] = remapped(w[3]).clamp(0.0, 1.0);
-                pl[c] = remapped(w[4]);
+        {
+            let q = [&self.sxx, &self.syy, &self.sxy, &self.damage, &self.plastic];
+            let donor = |f: usize| if mass_flux[f] > 0.0 { f - du } else { f };
+            par_fill_n(g, [&mut *t0, &mut *t1, &mut *t2, &mut *t3, &mut *t4, &mut *t5], all.0, all.1, |k, _, _| {
+                let m_post = rho_post[k] * post[k];
+                let m_pre = m_post - (mass_flux[k] - mass_flux[k + du]);
+                let (din, dout) = (donor(k), donor(k + du));
+                let mut out = [0.0, 0.0, 0.0, 0.0, 0.0, -0.0];
+                if m_post <= 0.0 {
+                    return out;
+                }
+                for (n, a) in q.iter().enumerate() {
+                    out[n] = (a[k] * m_pre + mass_flux[k] * a[din] - mass_flux[k + du] * a[dout]) / m_post;
+                }
+                out[3] = out[3].clamp(0.0, 1.0);
                 // Deviatoric: traceless after the remap.
-                szz[c] = -(sxx[c] + syy[c]);
-            }
-        });
+                out[5] = -(out[0] + out[1]);
+                out
+            });
+        }
         std::mem::swap(&mut self.sxx, t0);
         std::mem::swap(&mut self.syy, t1);
         std::mem::swap(&mut self.sxy, t2);
