@@ -148,3 +148,43 @@ impl StressState {
         self.params[m].as_ref().map(|p| strength::tension_cutoff(self.damage[k], p))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::config::parse_scene;
+    use crate::hydro::Solver;
+
+    /// A strong flyer whose back face is an outflow boundary: matter enters the grid
+    /// there from the ghost cells, so the remap reads the ghosts of every stress field.
+    fn inflow_column() -> Solver {
+        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/configs/bench/planar_porous.toml")).expect("bench scene");
+        let scene = parse_scene(&text, "planar_porous.toml", &["grid.cells=[84, 4]".into()]).expect("scene");
+        crate::setup::solver(&scene)
+    }
+
+    /// The interior stress, damage, plastic strain and density after `cycles` cycles.
+    fn fields_after(mut s: Solver, cycles: usize) -> Vec<Vec<f64>> {
+        for _ in 0..cycles {
+            s.cycle(f64::INFINITY, false).expect("stable");
+        }
+        let g = s.state.grid.clone();
+        let t = s.materials.as_ref().and_then(|m| m.stress.as_ref()).expect("strength");
+        [&t.sxx, &t.syy, &t.sxy, &t.szz, &t.damage, &t.plastic, &s.state.density0].iter().map(|a| g.interior_cells(a)).collect()
+    }
+
+    #[test]
+    fn results_do_not_depend_on_what_the_scratch_arrays_hold() {
+        let clean = fields_after(inflow_column(), 60);
+        let mut scrambled = inflow_column();
+        let t = scrambled.materials.as_mut().and_then(|m| m.stress.as_mut()).expect("strength");
+        for a in t.tmp.iter_mut() {
+            a.fill(0.37);
+        }
+        let stale = fields_after(scrambled, 60);
+        let damage_max = clean[4].iter().copied().fold(0.0, f64::max);
+        assert!(damage_max > 0.0, "the column must damage, or the test shows nothing");
+        for (n, (a, b)) in clean.iter().zip(&stale).enumerate() {
+            assert!(a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()), "field {n} depends on the scratch contents");
+        }
+    }
+}
