@@ -549,7 +549,7 @@ impl Solver {
                 // Damage and plastic strain too: the update writes interior cells
                 // into scratch arrays, whose ghost cells hold whatever field they
                 // held before, and the remap reads the ghosts as inflow donors.
-                for a in [&mut st.sxx, &mut st.syy, &mut st.sxy, &mut st.szz, &mut st.damage, &mut st.plastic] {
+                for a in st.fields_mut() {
                     self.bc.fill_cells(&g, a);
                 }
                 m.stress = Some(st);
@@ -722,7 +722,7 @@ impl Solver {
                 }
                 if let Some(t) = m.stress.as_mut() {
                     t.advect(&g, dir.offset(&g), &self.ws.mass_flux, &s.density1, &self.ws.post_vol);
-                    for a in [&mut t.sxx, &mut t.syy, &mut t.sxy, &mut t.szz, &mut t.damage, &mut t.plastic] {
+                    for a in t.fields_mut() {
                         self.bc.fill_cells(&g, a);
                     }
                 }

@@ -122,6 +122,7 @@ impl StressState {
                 let m_post = rho_post[k] * post[k];
                 let m_pre = m_post - (mass_flux[k] - mass_flux[k + du]);
                 let (din, dout) = (donor(k), donor(k + du));
+                // An emptied cell: zero stress, s_zz = −(0 + 0) = −0.0 as below.
                 let mut out = [0.0, 0.0, 0.0, 0.0, 0.0, -0.0];
                 if m_post <= 0.0 {
                     return out;
@@ -141,6 +142,12 @@ impl StressState {
         std::mem::swap(&mut self.damage, t3);
         std::mem::swap(&mut self.plastic, t4);
         std::mem::swap(&mut self.szz, t5);
+    }
+
+    /// Every cell field the cycle carries (stress, damage, plastic strain), for the
+    /// ghost-cell fills after each stage that writes them.
+    pub fn fields_mut(&mut self) -> [&mut Vec<f64>; 6] {
+        [&mut self.sxx, &mut self.syy, &mut self.sxy, &mut self.szz, &mut self.damage, &mut self.plastic]
     }
 
     /// Tension cut-off of material `m` in cell `k` from its strength (PHYSICS.md §4.6).
