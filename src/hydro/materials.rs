@@ -215,8 +215,13 @@ impl MaterialState {
                 .into_par_iter()
                 .flat_map_iter(|j| (0..g.nx as isize).map(move |i| g.c(i, j)))
                 .filter_map(|k| {
+                    // Every limit is ≤ 0 (a stated one by validation, the strength
+                    // model's by construction), so a cell in compression needs none.
+                    if vf[k] <= F_EPS || p[k] >= 0.0 {
+                        return None;
+                    }
                     let pmin = pmin_at(k);
-                    if vf[k] <= F_EPS || p[k] >= pmin {
+                    if p[k] >= pmin {
                         return None;
                     }
                     let a = alpha.get(k).copied().unwrap_or(1.0);

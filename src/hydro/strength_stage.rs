@@ -11,7 +11,7 @@
 use super::kernel::par_fill_n;
 use super::materials::{F_EPS, MaterialState};
 use crate::grid::Grid;
-use crate::strength::{self, Deviator, StrengthParams};
+use crate::strength::{self, Deviator, ReturnResult, SofteningFloor, StrengthParams};
 
 /// Cell stress state (level 0) and scratch for the remap.
 #[derive(serde::Serialize, serde::Deserialize)]
@@ -47,6 +47,14 @@ impl StressState {
         let (sxx, syy, sxy, szz, dmg, pl) = (&self.sxx, &self.syy, &self.sxy, &self.szz, &self.damage, &self.plastic);
         let [t0, t1, t2, t3, t4, t5] = &mut self.tmp;
         let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
+        let floors: Vec<Option<SofteningFloor>> = params.iter().map(|p| p.as_ref().map(SofteningFloor::new)).collect();
+        let strong = |k: usize| {
+            params.iter().zip(&floors).enumerate().filter_map(move |(m, (p, floor))| {
+                let (p, floor) = (p.as_ref()?, floor.as_ref()?);
+                let f = mats.vf0[m][k];
+                if f <= F_EPS { None } else { Some((m, f, p, floor)) }
+            })
+        };
         par_fill_n(g, [&mut *t0, &mut *t1, &mut *t2, &mut *t3, &mut *t4, &mut *t5], all.0, all.1, |k, _, _| {
             let (ll, lr, ul, ur) = (k, k + 1, k + s, k + s + 1);
             let dudx = 0.5 * ((u[lr] + u[ur]) - (u[ll] + u[ul])) / g.dx;
@@ -55,19 +63,16 @@ impl StressState {
             let dvdx = 0.5 * ((v[lr] + v[ur]) - (v[ll] + v[ul])) / g.dx;
             let rate = [dudx, dvdy, 0.5 * (dudy + dvdx)];
             let spin = 0.5 * (dudy - dvdx);
-            // Volume-fraction averages over the materials with strength.
-            let (mut g_cell, mut y_cell, mut best) = (0.0, 0.0, (0.0, usize::MAX));
-            for (m, p) in params.iter().enumerate() {
-                let (Some(p), f) = (p, mats.vf0[m][k]) else { continue };
-                if f <= F_EPS {
-                    continue;
-                }
+            // Volume-fraction averages over the materials with strength; the yield
+            // strength first only as a lower bound from the cold strength and the
+            // temperature (`SofteningFloor`).
+            let (mut g_cell, mut y_floor, mut best) = (0.0, 0.0, (0.0, usize::MAX));
+            for (m, f, p, floor) in strong(k) {
                 let rho = mats.rho0[m][k];
                 let bulk = rho * mats.c[m][k] * mats.c[m][k];
-                // From the level-0 EOS of this cycle (`MaterialState::eos`), at ρ_s = αρ.
-                let t = mats.t[m][k];
                 g_cell += f * strength::shear_modulus(bulk, p.poisson);
-                y_cell += f * strength::yield_strength(mats.p[m][k], dmg[k], t, p);
+                // From the level-0 EOS of this cycle (`MaterialState::eos`), at ρ_s = αρ.
+                y_floor += f * strength::cold_yield(mats.p[m][k], dmg[k], p) * floor.at(mats.t[m][k]);
                 if f > best.0 {
                     best = (f, m);
                 }
@@ -77,7 +82,13 @@ impl StressState {
             }
             let s0 = Deviator { xx: sxx[k], yy: syy[k], xy: sxy[k], zz: szz[k] };
             let trial = strength::trial_stress(s0, rate, spin, g_cell, dt);
-            let ret = strength::radial_return(trial, y_cell, g_cell);
+            // Inside the floor the return keeps the trial stress whatever Y is.
+            let ret = if trial.j2() <= y_floor * y_floor {
+                ReturnResult::elastic(trial)
+            } else {
+                let y_cell = strong(k).fold(0.0, |y, (m, f, p, _)| y + f * strength::yield_strength(mats.p[m][k], dmg[k], mats.t[m][k], p));
+                strength::radial_return(trial, y_cell, g_cell)
+            };
             let p_cell = mats.p[best.1][k];
             let d_new = (dmg[k] + strength::damage_increment(ret.plastic_strain, p_cell, params[best.1].as_ref().expect("strong"))).clamp(0.0, 1.0);
             let st = ret.stress;

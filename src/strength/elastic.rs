@@ -82,7 +82,9 @@ pub fn trial_stress(s: Deviator, strain_rate: [f64; 3], spin: f64, g: f64, dt: f
     let sxx = s.xx - m;
     let syy = s.yy - m;
     // Exact rotation of the old stress.
-    let (sin2, cos2) = (2.0 * spin * dt).sin_cos();
+    // No rotation (planar flow, material at rest): sin(±0) = ±0, cos 0 = 1 exactly.
+    let angle = 2.0 * spin * dt;
+    let (sin2, cos2) = if angle == 0.0 { (angle, 1.0) } else { angle.sin_cos() };
     let mean = 0.5 * (sxx + syy);
     let half_diff = 0.5 * (sxx - syy);
     let rot_xx = mean + half_diff * cos2 + s.xy * sin2;
@@ -139,6 +141,14 @@ pub fn radial_return(trial: Deviator, y: f64, g: f64) -> ReturnResult {
         let plastic_strain = if g > 0.0 { (root_j2 - y) / (2.0 * g) } else { 0.0 };
         ReturnResult { stress: Deviator { xx, yy, xy, zz: -(xx + yy) }, plastic_strain, yielded: true }
     } else {
+        ReturnResult::elastic(trial)
+    }
+}
+
+impl ReturnResult {
+    /// A trial stress inside the yield surface, kept as it is.
+    #[inline]
+    pub fn elastic(trial: Deviator) -> Self {
         ReturnResult { stress: trial, plastic_strain: 0.0, yielded: false }
     }
 }

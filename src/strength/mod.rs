@@ -35,8 +35,8 @@ mod softening;
 
 pub use damage::{damage_increment, fracture_strain};
 pub use elastic::{Deviator, ReturnResult, deviatoric_power, plastic_work, radial_return, shear_modulus, trial_stress};
-pub use rock::{damaged_tension_cutoff, damaged_yield, intact_tension_cutoff, intact_yield, tension_cutoff, yield_strength};
-pub use softening::{melt_temperature, softening_factor};
+pub use rock::{cold_yield, damaged_tension_cutoff, damaged_yield, intact_tension_cutoff, intact_yield, tension_cutoff, yield_strength};
+pub use softening::{SofteningFloor, melt_temperature, softening_factor};
 
 /// √3: the factor between the √J₂ strength used here and the von Mises strength.
 pub const SQRT_3: f64 = 1.732_050_807_568_877_2;

@@ -56,7 +56,7 @@ fn damaged_below(p: f64, y_intact: f64, params: &StrengthParams) -> f64 {
 
 /// Strength before thermal softening, `(1 − D) Y_i + D Y_d` (Pa), D clamped to [0, 1].
 #[inline]
-pub(crate) fn cold_yield(p: f64, damage: f64, params: &StrengthParams) -> f64 {
+pub fn cold_yield(p: f64, damage: f64, params: &StrengthParams) -> f64 {
     let d = damage.clamp(0.0, 1.0);
     let yi = intact_yield(p, params);
     let yd = damaged_below(p, yi, params);

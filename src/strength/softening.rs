@@ -19,7 +19,11 @@ use super::StrengthParams;
 /// Evaluated as `T_m0 · exp(ln(1 + P/a)/c)` (`ln_1p`, accurate for P ≪ a).
 #[inline]
 pub fn melt_temperature(p: f64, params: &StrengthParams) -> f64 {
-    let x = p.max(0.0) / params.simon_a;
+    // P ≤ 0 (or NaN, which `max` also takes to 0): ln(1) = 0, exp(0) = 1 exactly.
+    if p <= 0.0 || p.is_nan() {
+        return params.melt_temperature;
+    }
+    let x = p / params.simon_a;
     params.melt_temperature * (x.ln_1p() / params.simon_c).exp()
 }
 
@@ -55,6 +59,37 @@ pub fn tanh_nonnegative(x: f64) -> f64 {
     if x < 0.5 { x.tanh() } else { 1.0 - 2.0 / ((2.0 * x).exp() + 1.0) }
 }
 
+/// Lower bounds of the softening factor by temperature alone, for the stress
+/// update's elastic test: a trial stress with √J₂ below the bound of Y is elastic
+/// whatever the exact factor, so the factor's three transcendentals are skipped
+/// there (most cells of a scene: at rest, or loaded below yield).
+///
+/// Since T_m(P) ≥ T_m0 (P clamped ≥ 0, a and c > 0), T ≤ T_b with
+/// ξ (T_m0/T_b − 1) = atanh(φ + δ) gives `f ≥ tanh ξ(T_m0/T − 1) ≥ φ + δ`; the floor
+/// returned is φ, so the margin δ = 0.005 covers the round-off of T_b and of f.
+#[derive(Clone, Copy, Debug)]
+pub struct SofteningFloor {
+    /// (T_b in K, floor φ) by decreasing φ.
+    tiers: [(f64, f64); 4],
+}
+
+impl SofteningFloor {
+    const FLOORS: [f64; 4] = [0.99, 0.9, 0.5, 0.1];
+    const MARGIN: f64 = 0.005;
+
+    pub fn new(params: &StrengthParams) -> Self {
+        let tier = |floor: f64| (params.melt_temperature / (1.0 + (floor + Self::MARGIN).atanh() / params.softening_xi), floor);
+        Self { tiers: Self::FLOORS.map(tier) }
+    }
+
+    /// A value ≤ `softening_factor(t, p)` for every pressure p; 0 when none is known
+    /// (hot, or NaN).
+    #[inline]
+    pub fn at(&self, t: f64) -> f64 {
+        self.tiers.iter().find(|&&(t_bound, _)| t <= t_bound).map_or(0.0, |&(_, floor)| floor)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -79,6 +114,28 @@ mod tests {
         assert_eq!(tanh_nonnegative(19.5), 1.0);
         assert_eq!(tanh_nonnegative(1e6), 1.0);
         assert!(tanh_nonnegative(f64::NAN).is_nan());
+    }
+
+    /// The floor never exceeds the factor, over temperatures from 1 K to past melt
+    /// and pressures from tension to 100 GPa, for both presets and a soft ξ.
+    #[test]
+    fn softening_floor_is_below_the_factor() {
+        let mut soft = StrengthParams::matrix(900.0);
+        soft.softening_xi = 0.1;
+        for params in [StrengthParams::chondrule(), StrengthParams::matrix(1373.0), soft] {
+            let floor = SofteningFloor::new(&params);
+            let mut used = [0usize; 5];
+            for i in 0..4000 {
+                let t = 1.0 + i as f64 * 0.5;
+                let f0 = floor.at(t);
+                used[SofteningFloor::FLOORS.iter().position(|&f| f == f0).unwrap_or(4)] += 1;
+                for p in [-1e9, 0.0, 1e5, 1e8, 3e9, 1e11] {
+                    assert!(f0 <= softening_factor(t, p, &params), "T = {t}, P = {p}: floor {f0}");
+                }
+            }
+            assert!(used.iter().all(|&n| n > 0), "every tier is reached: {used:?}");
+            assert_eq!(floor.at(f64::NAN), 0.0);
+        }
     }
 
     #[test]
