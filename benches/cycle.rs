@@ -9,7 +9,8 @@
 //!
 //! The multi-material scenes are first run for a few cycles so the shock is in the
 //! grid, then timed from that state (restarted from it every `cycles` cycles, so
-//! every sample times the same stretch of the run). Only `Solver::cycle` is timed.
+//! every sample times the same stretch of the run). Only `Solver::cycle` is timed,
+//! with the pool's workers kept polling as `mesoshock run` keeps them.
 //! The state's bytes per cell are printed before each group.
 //!
 //! Run: `cargo bench --bench cycle [-- NAME]`. Criterion's "thrpt" line is
@@ -18,6 +19,7 @@
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use mesoshock::config::{Scene, load_scene};
 use mesoshock::hydro::Solver;
+use mesoshock::hydro::kernel::with_active_workers;
 use mesoshock::setup;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -52,19 +54,21 @@ fn bench_scene(c: &mut Criterion, file: &str, group_name: &str, warm: u64, cycle
         group.bench_function(format!("{threads}_threads"), |b| {
             b.iter_custom(|iters| {
                 pool.install(|| {
-                    let mut spent = Duration::ZERO;
-                    for _ in 0..iters {
-                        if done == cycles {
-                            // Not timed: back to the start of the stretch.
-                            solver = warmed(&scene, warm);
-                            done = 0;
+                    with_active_workers(|| {
+                        let mut spent = Duration::ZERO;
+                        for _ in 0..iters {
+                            if done == cycles {
+                                // Not timed: back to the start of the stretch.
+                                solver = warmed(&scene, warm);
+                                done = 0;
+                            }
+                            let t0 = Instant::now();
+                            solver.cycle(f64::INFINITY, false).expect("stable");
+                            spent += t0.elapsed();
+                            done += 1;
                         }
-                        let t0 = Instant::now();
-                        solver.cycle(f64::INFINITY, false).expect("stable");
-                        spent += t0.elapsed();
-                        done += 1;
-                    }
-                    spent
+                        spent
+                    })
                 })
             })
         });

@@ -414,50 +414,52 @@ pub fn run_checkpointed(scene: &Scene, scene_path: &Path, scene_text: &str, opts
     let mut compute_seconds = 0.0;
     let mut stopped_as_asked = false;
     let outcome: Result<(), Stop> = pool.install(|| {
-        let output_failed = |e: OutputError| (e.to_string(), None, true);
-        lp.flush(&mut solver).map_err(output_failed)?;
-        while lp.progress.next_snapshot < lp.times.len() {
-            let cycle = solver.state.cycle;
-            if lp.checkpoint_due(&solver, &ck.every) {
-                lp.checkpoint(&solver, compute_seconds).map_err(|e| (e.to_string(), None, false))?;
-            }
-            if ck.stop_at_cycle.is_some_and(|k| cycle >= k) {
-                stopped_as_asked = true;
-                return Err((format!("stopped at cycle {cycle} as asked (--stop-at)"), None, true));
-            }
-            let sig = STOP_SIGNAL.load(Ordering::SeqCst);
-            if sig != 0 {
-                return Err((format!("interrupted by signal {sig} at cycle {cycle}"), Some(sig), true));
-            }
-            if cycle >= max_cycles {
-                // The scene's own stop condition: write the final state and end normally.
-                if solver.state.time < lp.times[lp.times.len() - 1] {
-                    let tot = solver.totals();
-                    if lp.progress.diag.cycle.last() != Some(&cycle) {
-                        push_diag(&mut lp.progress.diag, &solver, &tot, lp.progress.ke_loss_since);
-                    }
-                    let index = lp.progress.next_snapshot;
-                    write_snapshot(&mut lp.writer, &mut solver, index, &lp.progress.diag, &lp.png).map_err(|e| (e.to_string(), None, false))?;
-                }
-                break;
-            }
-            let t_stop = lp.times[lp.progress.next_snapshot];
-            let diagnose = (cycle + 1) % every == 0;
-            let t0 = Instant::now();
-            let info = solver.cycle(t_stop, diagnose).map_err(|e| (e.to_string(), None, false))?;
-            compute_seconds += t0.elapsed().as_secs_f64();
-            lp.progress.ke_loss_since += info.remap_ke_loss.unwrap_or(0.0);
-            let at_output = solver.state.time >= t_stop;
-            if diagnose || at_output {
-                let tot = solver.totals();
-                push_diag(&mut lp.progress.diag, &solver, &tot, lp.progress.ke_loss_since);
-                lp.progress.ke_loss_since = 0.0;
-            }
-            progress_bar.update(solver.state.cycle, solver.state.time, info.dt);
-            lp.pending = PendingOutputs { tracer_sample: at_output || solver.state.cycle % sample_every == 0, snapshot: at_output };
+        crate::hydro::kernel::with_active_workers(|| {
+            let output_failed = |e: OutputError| (e.to_string(), None, true);
             lp.flush(&mut solver).map_err(output_failed)?;
-        }
-        Ok(())
+            while lp.progress.next_snapshot < lp.times.len() {
+                let cycle = solver.state.cycle;
+                if lp.checkpoint_due(&solver, &ck.every) {
+                    lp.checkpoint(&solver, compute_seconds).map_err(|e| (e.to_string(), None, false))?;
+                }
+                if ck.stop_at_cycle.is_some_and(|k| cycle >= k) {
+                    stopped_as_asked = true;
+                    return Err((format!("stopped at cycle {cycle} as asked (--stop-at)"), None, true));
+                }
+                let sig = STOP_SIGNAL.load(Ordering::SeqCst);
+                if sig != 0 {
+                    return Err((format!("interrupted by signal {sig} at cycle {cycle}"), Some(sig), true));
+                }
+                if cycle >= max_cycles {
+                    // The scene's own stop condition: write the final state and end normally.
+                    if solver.state.time < lp.times[lp.times.len() - 1] {
+                        let tot = solver.totals();
+                        if lp.progress.diag.cycle.last() != Some(&cycle) {
+                            push_diag(&mut lp.progress.diag, &solver, &tot, lp.progress.ke_loss_since);
+                        }
+                        let index = lp.progress.next_snapshot;
+                        write_snapshot(&mut lp.writer, &mut solver, index, &lp.progress.diag, &lp.png).map_err(|e| (e.to_string(), None, false))?;
+                    }
+                    break;
+                }
+                let t_stop = lp.times[lp.progress.next_snapshot];
+                let diagnose = (cycle + 1) % every == 0;
+                let t0 = Instant::now();
+                let info = solver.cycle(t_stop, diagnose).map_err(|e| (e.to_string(), None, false))?;
+                compute_seconds += t0.elapsed().as_secs_f64();
+                lp.progress.ke_loss_since += info.remap_ke_loss.unwrap_or(0.0);
+                let at_output = solver.state.time >= t_stop;
+                if diagnose || at_output {
+                    let tot = solver.totals();
+                    push_diag(&mut lp.progress.diag, &solver, &tot, lp.progress.ke_loss_since);
+                    lp.progress.ke_loss_since = 0.0;
+                }
+                progress_bar.update(solver.state.cycle, solver.state.time, info.dt);
+                lp.pending = PendingOutputs { tracer_sample: at_output || solver.state.cycle % sample_every == 0, snapshot: at_output };
+                lp.flush(&mut solver).map_err(output_failed)?;
+            }
+            Ok(())
+        })
     });
     progress_bar.finish();
 

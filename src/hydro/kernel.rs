@@ -82,6 +82,55 @@ pub fn par_rows<const N: usize>(g: &Grid, outs: [&mut [f64]; N], ir: Span, jr: S
     });
 }
 
+/// Runs `op` on the current rayon pool while its other workers poll for work
+/// instead of going to sleep between the cycle's parallel loops.
+///
+/// Rayon parks a worker that has found nothing to do for a few tens of µs, and
+/// waking it costs about 50 µs on this kind of virtual machine, longer than many of
+/// the cycle's loops take; the serial stretches between loops (ghost fills, the
+/// time-step choice, output) are just long enough to park it, dozens of times per
+/// cycle. Polling workers spin (yielding to the OS after a while without work), as
+/// OpenMP runtimes do under an active wait policy. Results do not change: which
+/// thread runs a row never affects the values.
+pub fn with_active_workers<R: Send>(op: impl FnOnce() -> R + Send) -> R {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    let helpers = rayon::current_num_threads().saturating_sub(1);
+    if helpers == 0 {
+        return op();
+    }
+    let done = AtomicBool::new(false);
+    let caller = rayon::current_thread_index();
+    rayon::scope(|scope| {
+        for _ in 0..helpers {
+            scope.spawn(|_| poll_for_work(&done, caller));
+        }
+        let result = op();
+        done.store(true, Ordering::Release);
+        result
+    })
+}
+
+/// A helper of [`with_active_workers`]: runs stolen jobs until `done`. A helper
+/// picked up by the thread running `op` itself (while it waits inside a loop) returns
+/// at once, since it would otherwise spin on a flag only `op` can set.
+fn poll_for_work(done: &std::sync::atomic::AtomicBool, caller: Option<usize>) {
+    if rayon::current_thread_index() == caller {
+        return;
+    }
+    let mut idle = 0u32;
+    while !done.load(std::sync::atomic::Ordering::Acquire) {
+        match rayon::yield_now() {
+            Some(rayon::Yield::Executed) => idle = 0,
+            Some(rayon::Yield::Idle) if idle < 4096 => {
+                idle += 1;
+                std::hint::spin_loop();
+            }
+            Some(rayon::Yield::Idle) => std::thread::yield_now(),
+            None => return,
+        }
+    }
+}
+
 /// `out[idx] = f(idx, i, j)` over `ir × jr`.
 pub fn par_fill(g: &Grid, out: &mut [f64], ir: Span, jr: Span, f: impl Fn(usize, isize, isize) -> f64 + Sync) {
     par_rows(g, [out], ir, jr, |r, [o]| {
