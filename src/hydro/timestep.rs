@@ -9,6 +9,9 @@ use super::viscosity::corner_divergence;
 use crate::grid::Grid;
 use rayon::prelude::*;
 
+/// Cells per chunk of a row in [`cfl_limit`].
+const CHUNK: usize = 64;
+
 /// The smallest stable time step over interior cells and the cell that sets it.
 pub fn cfl_limit(g: &Grid, cfl: f64, c1: f64, c2: f64, c: &[f64], u: &[f64], v: &[f64]) -> (f64, (isize, isize)) {
     let l = (g.dx * g.dy).sqrt();
@@ -19,21 +22,31 @@ pub fn cfl_limit(g: &Grid, cfl: f64, c1: f64, c2: f64, c: &[f64], u: &[f64], v: 
             let mut best = (f64::INFINITY, (0isize, j));
             let r = Row { start: g.idx(0, j), n: g.nx, j, i0: 0 };
             let (uc, vc, cs) = (r.cell_corners(u, s), r.cell_corners(v, s), r.at(c, 0));
-            for k in 0..r.n {
-                let [ull, ulr, uul, uur] = at4(&uc, k);
-                let [vll, vlr, vul, vur] = at4(&vc, k);
-                let umax = ull.abs().max(ulr.abs()).max(uul.abs()).max(uur.abs());
-                let vmax = vll.abs().max(vlr.abs()).max(vul.abs()).max(vur.abs());
-                let q = c1 * cs[k] + c2 * l * (-corner_divergence(g, at4(&uc, k), at4(&vc, k))).max(0.0);
-                let sig = q + (q * q + cs[k] * cs[k]).sqrt();
-                let dt = cfl * (g.dx / (umax + sig)).min(g.dy / (vmax + sig));
-                // A non-finite state gives a NaN limit: keep it (and its cell), so the
-                // cycle stops with an error instead of stepping over it.
-                if dt.is_nan() {
-                    return (f64::NAN, (k as isize, j));
+            // In chunks: the limits of a chunk first (a loop without branches, which the
+            // compiler vectorises, divisions and square roots included), then the scan.
+            let mut dt = [0.0; CHUNK];
+            for start in (0..r.n).step_by(CHUNK) {
+                let n = CHUNK.min(r.n - start);
+                let (uc, vc, cs) = (uc.map(|a| &a[start..start + n]), vc.map(|a| &a[start..start + n]), &cs[start..start + n]);
+                for (k, dt) in dt[..n].iter_mut().enumerate() {
+                    let [ull, ulr, uul, uur] = at4(&uc, k);
+                    let [vll, vlr, vul, vur] = at4(&vc, k);
+                    let umax = ull.abs().max(ulr.abs()).max(uul.abs()).max(uur.abs());
+                    let vmax = vll.abs().max(vlr.abs()).max(vul.abs()).max(vur.abs());
+                    let q = c1 * cs[k] + c2 * l * (-corner_divergence(g, at4(&uc, k), at4(&vc, k))).max(0.0);
+                    let sig = q + (q * q + cs[k] * cs[k]).sqrt();
+                    *dt = cfl * (g.dx / (umax + sig)).min(g.dy / (vmax + sig));
                 }
-                if dt < best.0 {
-                    best = (dt, (k as isize, j));
+                for (k, &dt) in dt[..n].iter().enumerate() {
+                    let i = (start + k) as isize;
+                    // A non-finite state gives a NaN limit: keep it (and its cell), so
+                    // the cycle stops with an error instead of stepping over it.
+                    if dt.is_nan() {
+                        return (f64::NAN, (i, j));
+                    }
+                    if dt < best.0 {
+                        best = (dt, (i, j));
+                    }
                 }
             }
             best
