@@ -8,7 +8,7 @@
 //! power s:ε̇ of the step goes to heat in `pdv_correct` (all of it, as in iSALE), and
 //! the nodal forces take −(P + q) I + s.
 
-use super::kernel::par_fill_n;
+use super::kernel::{par_fill_n, par_rows};
 use super::materials::{F_EPS, MaterialState};
 use crate::grid::Grid;
 use crate::strength::{self, Deviator, ReturnResult, SofteningFloor, StrengthParams};
@@ -123,28 +123,36 @@ impl StressState {
     /// Remap of the cell stress, damage and plastic strain with the sweep's total
     /// mass flux (donor values): specific quantities carried by mass.
     pub fn advect(&mut self, g: &Grid, d: isize, mass_flux: &[f64], rho_post: &[f64], post: &[f64]) {
-        let du = d as usize;
         let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
         let [t0, t1, t2, t3, t4, t5] = &mut self.tmp;
         {
             let q = [&self.sxx, &self.syy, &self.sxy, &self.damage, &self.plastic];
-            let donor = |f: usize| if mass_flux[f] > 0.0 { f - du } else { f };
-            par_fill_n(g, [&mut *t0, &mut *t1, &mut *t2, &mut *t3, &mut *t4, &mut *t5], all.0, all.1, |k, _, _| {
-                let m_post = rho_post[k] * post[k];
-                let m_pre = m_post - (mass_flux[k] - mass_flux[k + du]);
-                let (din, dout) = (donor(k), donor(k + du));
-                // An emptied cell: zero stress, s_zz = −(0 + 0) = −0.0 as below.
-                let mut out = [0.0, 0.0, 0.0, 0.0, 0.0, -0.0];
-                if m_post <= 0.0 {
-                    return out;
+            // Row windows and selected (not branched-to) donor values: the loops
+            // have no data-dependent jumps and vectorise, divisions included.
+            par_rows(g, [&mut *t0, &mut *t1, &mut *t2, &mut *t3, &mut *t4], all.0, all.1, |r, outs| {
+                let (rho, vol, f_in, f_out) = (r.at(rho_post, 0), r.at(post, 0), r.at(mass_flux, 0), r.at(mass_flux, d));
+                for (a, out) in q.iter().zip(outs) {
+                    let (a_up, a_0, a_dn) = (r.at(a, -d), r.at(a, 0), r.at(a, d));
+                    for c in 0..r.n {
+                        let m_post = rho[c] * vol[c];
+                        let m_pre = m_post - (f_in[c] - f_out[c]);
+                        let donor_in = if f_in[c] > 0.0 { a_up[c] } else { a_0[c] };
+                        let donor_out = if f_out[c] > 0.0 { a_0[c] } else { a_dn[c] };
+                        let value = (a_0[c] * m_pre + f_in[c] * donor_in - f_out[c] * donor_out) / m_post;
+                        // An emptied cell keeps nothing.
+                        out[c] = if m_post <= 0.0 { 0.0 } else { value };
+                    }
                 }
-                for (n, a) in q.iter().enumerate() {
-                    out[n] = (a[k] * m_pre + mass_flux[k] * a[din] - mass_flux[k + du] * a[dout]) / m_post;
+            });
+            let (xx, yy) = (&t0[..], &t1[..]);
+            par_rows(g, [&mut *t3, &mut *t5], all.0, all.1, |r, [dmg, zz]| {
+                let (xx, yy) = (r.at(xx, 0), r.at(yy, 0));
+                for c in 0..r.n {
+                    dmg[c] = dmg[c].clamp(0.0, 1.0);
+                    // Deviatoric: traceless after the remap (−(0 + 0) = −0.0 in an
+                    // emptied cell).
+                    zz[c] = -(xx[c] + yy[c]);
                 }
-                out[3] = out[3].clamp(0.0, 1.0);
-                // Deviatoric: traceless after the remap.
-                out[5] = -(out[0] + out[1]);
-                out
             });
         }
         std::mem::swap(&mut self.sxx, t0);
