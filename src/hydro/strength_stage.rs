@@ -105,18 +105,23 @@ impl StressState {
     /// Stress power over the step, s : ε̇(ū) V Δt (J/m per cell), with ū the
     /// time-centred velocity, the same that the corner forces work against.
     pub fn work(&self, g: &Grid, dt: f64, u0: &[f64], v0: &[f64], u1: &[f64], v1: &[f64], out: &mut [f64]) {
-        let s = g.stride();
+        let s = g.stride() as isize;
         let vol = g.cell_volume();
         let (sxx, syy, sxy) = (&self.sxx, &self.syy, &self.sxy);
-        super::kernel::par_fill(g, out, (0, g.nx as isize - 1), (0, g.ny as isize - 1), |k, _, _| {
-            let (ll, lr, ul, ur) = (k, k + 1, k + s, k + s + 1);
-            let u = |n: usize| 0.5 * (u0[n] + u1[n]);
-            let v = |n: usize| 0.5 * (v0[n] + v1[n]);
-            let dudx = 0.5 * ((u(lr) + u(ur)) - (u(ll) + u(ul))) / g.dx;
-            let dvdy = 0.5 * ((v(ul) + v(ur)) - (v(ll) + v(lr))) / g.dy;
-            let dudy = 0.5 * ((u(ul) + u(ur)) - (u(ll) + u(lr))) / g.dy;
-            let dvdx = 0.5 * ((v(lr) + v(ur)) - (v(ll) + v(ul))) / g.dx;
-            (sxx[k] * dudx + syy[k] * dvdy + sxy[k] * (dudy + dvdx)) * vol * dt
+        par_rows(g, [out], (0, g.nx as isize - 1), (0, g.ny as isize - 1), |r, [out]| {
+            let (u0, u1, v0, v1) = (r.cell_corners(u0, s), r.cell_corners(u1, s), r.cell_corners(v0, s), r.cell_corners(v1, s));
+            let (sxx, syy, sxy) = (r.at(sxx, 0), r.at(syy, 0), r.at(sxy, 0));
+            for c in 0..r.n {
+                // Corners (ll, lr, ul, ur) of the time-centred velocity.
+                let u: [f64; 4] = std::array::from_fn(|n| 0.5 * (u0[n][c] + u1[n][c]));
+                let v: [f64; 4] = std::array::from_fn(|n| 0.5 * (v0[n][c] + v1[n][c]));
+                let [ll, lr, ul, ur] = [0, 1, 2, 3];
+                let dudx = 0.5 * ((u[lr] + u[ur]) - (u[ll] + u[ul])) / g.dx;
+                let dvdy = 0.5 * ((v[ul] + v[ur]) - (v[ll] + v[lr])) / g.dy;
+                let dudy = 0.5 * ((u[ul] + u[ur]) - (u[ll] + u[lr])) / g.dy;
+                let dvdx = 0.5 * ((v[lr] + v[ur]) - (v[ll] + v[ul])) / g.dx;
+                out[c] = (sxx[c] * dudx + syy[c] * dvdy + sxy[c] * (dudy + dvdx)) * vol * dt;
+            }
         });
     }
 

@@ -59,7 +59,17 @@ impl Flow<'_> {
 
     /// Brings a point that left through a periodic side back in from the other.
     fn wrap(&self, g: &Grid, x: f64, y: f64) -> (f64, f64) {
-        let w = |p: f64, lo: f64, len: f64, on: bool| if on { lo + (p - lo).rem_euclid(len) } else { p };
+        // Inside the domain the remainder is the offset itself: skip the division.
+        let w = |p: f64, lo: f64, len: f64, on: bool| {
+            let off = p - lo;
+            if !on {
+                p
+            } else if (0.0..len).contains(&off) {
+                lo + off
+            } else {
+                lo + off.rem_euclid(len)
+            }
+        };
         (w(x, g.x0, g.nx as f64 * g.dx, self.periodic[0]), w(y, g.y0, g.ny as f64 * g.dy, self.periodic[1]))
     }
 
@@ -99,15 +109,13 @@ impl Flow<'_> {
         let (mut nx, mut ny) = self.wrap(g, x + vx * self.dt, y + vy * self.dt);
         let has = |k: usize| mats.vf0[m][k] > F_EPS;
         // Guard 1: no entering a cell without the material.
-        if let Some((i1, j1)) = cell_ij(g, nx, ny) {
-            if (i1, j1) != (i, j) && !has(g.c(i1, j1)) {
-                (nx, ny) = clip_to_cell(g, i, j, (x, y), (nx, ny));
-            }
-        } else {
+        let mut cell = cell_ij(g, nx, ny);
+        if cell.is_none_or(|(i1, j1)| (i1, j1) != (i, j) && !has(g.c(i1, j1))) {
             (nx, ny) = clip_to_cell(g, i, j, (x, y), (nx, ny));
+            cell = cell_ij(g, nx, ny);
         }
         // Guard 2: no staying in a cell the material has left.
-        if let Some((i1, j1)) = cell_ij(g, nx, ny) {
+        if let Some((i1, j1)) = cell {
             let k1 = g.c(i1, j1);
             if !has(k1) {
                 if let Some(p) = self.across_outflow_face(g, mats, m, i1, j1, (nx, ny)) {
