@@ -52,6 +52,22 @@ const MAX_CHUNK_ELEMENTS: usize = 1 << 20;
 /// Largest number of rows in one field chunk.
 const MAX_CHUNK_ROWS: usize = 64;
 
+/// Largest chunk dimension written. HDF5 stores the chunk dimensions in the fewest
+/// bytes that hold the largest of them (1 to 8) and refuses to open a dataset whose
+/// layout message says otherwise; the writer encodes them in 1, 2 or 4 bytes only,
+/// so a chunk dimension from 65 536 to 16 777 215 (3 bytes) made the dataset
+/// unreadable in h5py and ParaView (the tracer histories of the reference scene at
+/// 10 cppr, 109 956 tracers per row, did). Kept at or below 65 535: 2 bytes or 1.
+pub(crate) const MAX_CHUNK_DIM: usize = 32_768;
+
+/// Chunk shape of a 2-D dataset of `rows × cols`: at most `max_rows` rows and
+/// [`MAX_CHUNK_DIM`] columns, and about [`MAX_CHUNK_ELEMENTS`] values.
+pub(crate) fn chunk_2d(rows: usize, cols: usize, max_rows: usize) -> [u64; 2] {
+    let cols = cols.clamp(1, MAX_CHUNK_DIM);
+    let rows = (MAX_CHUNK_ELEMENTS / cols).clamp(1, max_rows.min(rows).clamp(1, MAX_CHUNK_DIM));
+    [rows as u64, cols as u64]
+}
+
 /// Chunk length (samples) of the appendable diagnostics datasets.
 const DIAG_CHUNK: u64 = 1024;
 
@@ -438,8 +454,7 @@ impl RunWriter {
                 root.create_dataset(&format!("{group}/{}", field.name), |b| {
                     b.with_f64_data(field.data).with_shape(&[rows as u64, cols as u64]);
                     if let Some(level) = deflate {
-                        let chunk_rows = (MAX_CHUNK_ELEMENTS / cols).clamp(1, MAX_CHUNK_ROWS.min(rows));
-                        b.with_chunks(&[chunk_rows as u64, cols as u64]).with_shuffle().with_deflate(level);
+                        b.with_chunks(&chunk_2d(rows, cols, MAX_CHUNK_ROWS)).with_shuffle().with_deflate(level);
                     }
                     b.set_attr("units", AttrValue::String(field.unit.to_string())).set_attr("centring", AttrValue::String(field.centring.as_str().into()));
                 })?;

@@ -16,15 +16,17 @@
 //! (larger histories keep their 1-D streams). A run stopped part-way keeps the
 //! streams (reshape to (nt, n)) with the peaks so far.
 
-use super::hdf5::{OutputError, RunWriter};
+use super::hdf5::{MAX_CHUNK_DIM, OutputError, RunWriter, chunk_2d};
 use crate::tracers::Tracers;
 use hdf5_pure::{AttrValue, Group, MaxExtent};
 
 /// History quantities: (name, unit).
 const HISTORY: [(&str, &str); 5] = [("x", "m"), ("y", "m"), ("pressure", "Pa"), ("temperature", "K"), ("porosity", "1")];
 
+/// Chunk length of a 1-D history stream: about one sample, within the HDF5 limit
+/// on chunk dimensions ([`MAX_CHUNK_DIM`]).
 fn stream_chunk(n: usize) -> u64 {
-    n.clamp(1024, 1 << 20) as u64
+    n.clamp(1024, MAX_CHUNK_DIM) as u64
 }
 
 /// Writes the tracer table and creates the empty history streams.
@@ -159,8 +161,7 @@ pub fn finish(w: &RunWriter, t: &Tracers, complete: bool) -> Result<(), OutputEr
             root.create_dataset(&format!("tracers/history/{q}"), |b| {
                 b.with_f64_data(&flat).with_shape(&[nt as u64, n as u64]);
                 if nt > 0 && n > 0 {
-                    let rows = (1 << 20) / n.max(1);
-                    b.with_chunks(&[rows.clamp(1, nt) as u64, n as u64]).with_shuffle().with_deflate(1);
+                    b.with_chunks(&chunk_2d(nt, n, nt)).with_shuffle().with_deflate(1);
                 }
                 b.set_attr("units", AttrValue::String(unit.into())).set_attr("dimensions", AttrValue::String("(time, tracer)".into()));
             })?;
@@ -197,4 +198,68 @@ fn int_dataset(root: &Group, path: &str, data: &[i64], unit: &str) -> Result<(),
         b.with_i64_data(data).with_shape(&[data.len() as u64]).set_attr("units", AttrValue::String(unit.into()));
     })
     .map(|_| ())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::output::hdf5::Provenance;
+    use crate::tracers::Motion;
+
+    fn tracers(n: usize) -> Tracers {
+        let v = |f: fn(usize) -> f64| (0..n).map(f).collect::<Vec<f64>>();
+        Tracers {
+            motion: Motion::Material,
+            x: v(|k| k as f64),
+            y: v(|k| -(k as f64)),
+            material: vec![0; n],
+            plate: vec![0; n],
+            x0: v(|k| k as f64),
+            y0: v(|k| -(k as f64)),
+            mass: v(|_| 1.0),
+            volume0: v(|_| 1.0),
+            volume: v(|_| 1.0),
+            pressure: v(|k| 1e9 + k as f64),
+            temperature: v(|k| 300.0 + k as f64),
+            porosity: v(|_| 0.5),
+            peak_pressure: v(|k| 1e9 + k as f64),
+            peak_pressure_time: v(|_| 0.0),
+            peak_temperature: v(|k| 300.0 + k as f64),
+            peak_temperature_time: v(|_| 0.0),
+        }
+    }
+
+    /// Largest chunk dimension of each chunked dataset under `group`.
+    fn chunk_dims(path: &std::path::Path, names: &[&str]) -> Vec<(String, u32)> {
+        let f = hdf5_reader::Hdf5File::open(path).unwrap();
+        names.iter().map(|q| (q.to_string(), f.dataset(q).unwrap().chunks().expect("chunked").into_iter().max().unwrap())).collect()
+    }
+
+    /// With more tracers than 65 535 (one history row), neither the streams of a run
+    /// in progress nor the final 2-D histories have a chunk dimension that HDF5
+    /// would encode in 3 bytes (see `MAX_CHUNK_DIM`), and the history reads back.
+    #[test]
+    fn tracer_chunks_stay_within_two_byte_dimensions() {
+        let n = 70_000;
+        let t = tracers(n);
+        let dir = tempfile::tempdir().unwrap();
+        let w = RunWriter::create(&dir.path().join("t.h5"), &Provenance::default(), &[0.0, 1.0], &[0.0, 1.0], false).unwrap();
+        write_table(&w, &t, &["m".into()], &["p"]).unwrap();
+        for time in [0.0, 1.0, 2.0] {
+            append_sample(&w, &t, time).unwrap();
+        }
+        for (q, dim) in chunk_dims(w.partial_path(), &["tracers/stream/x", "tracers/stream/pressure"]) {
+            assert!(dim as usize <= MAX_CHUNK_DIM && dim <= 0xFFFF, "{q}: chunk dimension {dim}");
+        }
+        finish(&w, &t, true).unwrap();
+        for (q, dim) in chunk_dims(w.partial_path(), &["tracers/history/x", "tracers/history/pressure", "tracers/history/porosity"]) {
+            assert!(dim as usize <= MAX_CHUNK_DIM && dim <= 0xFFFF, "{q}: chunk dimension {dim}");
+        }
+        let f = hdf5_reader::Hdf5File::open(w.partial_path()).unwrap();
+        let ds = f.dataset("tracers/history/pressure").unwrap();
+        assert_eq!(ds.shape(), [3, n as u64]);
+        let mut p = vec![0.0; 3 * n];
+        ds.read_into(&mut p).unwrap();
+        assert!((0..3).all(|r| (0..n).all(|k| p[r * n + k] == t.pressure[k])));
+    }
 }
