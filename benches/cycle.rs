@@ -54,7 +54,7 @@ fn bench_scene(c: &mut Criterion, file: &str, group_name: &str, warm: u64, cycle
         group.bench_function(format!("{threads}_threads"), |b| {
             b.iter_custom(|iters| {
                 pool.install(|| {
-                    with_active_workers(|| {
+                    with_active_workers(|workers| {
                         let mut spent = Duration::ZERO;
                         for _ in 0..iters {
                             if done == cycles {
@@ -62,6 +62,7 @@ fn bench_scene(c: &mut Criterion, file: &str, group_name: &str, warm: u64, cycle
                                 solver = warmed(&scene, warm);
                                 done = 0;
                             }
+                            workers.keep_polling();
                             let t0 = Instant::now();
                             solver.cycle(f64::INFINITY, false).expect("stable");
                             spent += t0.elapsed();

@@ -414,7 +414,7 @@ pub fn run_checkpointed(scene: &Scene, scene_path: &Path, scene_text: &str, opts
     let mut compute_seconds = 0.0;
     let mut stopped_as_asked = false;
     let outcome: Result<(), Stop> = pool.install(|| {
-        crate::hydro::kernel::with_active_workers(|| {
+        crate::hydro::kernel::with_active_workers(|workers| {
             let output_failed = |e: OutputError| (e.to_string(), None, true);
             lp.flush(&mut solver).map_err(output_failed)?;
             while lp.progress.next_snapshot < lp.times.len() {
@@ -444,6 +444,7 @@ pub fn run_checkpointed(scene: &Scene, scene_path: &Path, scene_text: &str, opts
                 }
                 let t_stop = lp.times[lp.progress.next_snapshot];
                 let diagnose = (cycle + 1) % every == 0;
+                workers.keep_polling();
                 let t0 = Instant::now();
                 let info = solver.cycle(t_stop, diagnose).map_err(|e| (e.to_string(), None, false))?;
                 compute_seconds += t0.elapsed().as_secs_f64();

@@ -89,43 +89,104 @@ pub fn par_rows<const N: usize>(g: &Grid, outs: [&mut [f64]; N], ir: Span, jr: S
 /// waking it costs about 50 µs on this kind of virtual machine, longer than many of
 /// the cycle's loops take; the serial stretches between loops (ghost fills, the
 /// time-step choice, output) are just long enough to park it, dozens of times per
-/// cycle. Polling workers spin (yielding to the OS after a while without work), as
-/// OpenMP runtimes do under an active wait policy. Results do not change: which
-/// thread runs a row never affects the values.
-pub fn with_active_workers<R: Send>(op: impl FnOnce() -> R + Send) -> R {
-    use std::sync::atomic::{AtomicBool, Ordering};
+/// cycle. Polling workers spin, then yield to the OS between polls, as OpenMP
+/// runtimes do under an active wait policy. Results do not change: which thread
+/// runs a row never affects the values.
+///
+/// When the cores are shared (more runnable threads than cores, e.g. two runs of
+/// two threads on two cores), a poller would take CPU time from the threads doing
+/// the work. A yield that takes longer than [`CONTENDED_YIELD`] shows that another
+/// thread was waiting for the core: the pollers then stop, and `op` may restart them
+/// through [`ActiveWorkers::keep_polling`] after [`CONTENDED_PAUSE`].
+pub fn with_active_workers<R: Send>(op: impl FnOnce(&ActiveWorkers) -> R + Send) -> R {
+    let shared = Pollers { done: AtomicBool::new(false), alive: AtomicUsize::new(0), contended_at: Mutex::new(None) };
     let helpers = rayon::current_num_threads().saturating_sub(1);
-    if helpers == 0 {
-        return op();
-    }
-    let done = AtomicBool::new(false);
     let caller = rayon::current_thread_index();
     rayon::scope(|scope| {
-        for _ in 0..helpers {
-            scope.spawn(|_| poll_for_work(&done, caller));
-        }
-        let result = op();
-        done.store(true, Ordering::Release);
+        let workers = ActiveWorkers { scope, shared: &shared, helpers, caller };
+        workers.keep_polling();
+        let result = op(&workers);
+        shared.done.store(true, Ordering::Release);
         result
     })
 }
 
-/// A helper of [`with_active_workers`]: runs stolen jobs until `done`. A helper
-/// picked up by the thread running `op` itself (while it waits inside a loop) returns
-/// at once, since it would otherwise spin on a flag only `op` can set.
-fn poll_for_work(done: &std::sync::atomic::AtomicBool, caller: Option<usize>) {
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
+
+/// A yield to the OS that takes longer than this ran another thread first: the
+/// cores are shared.
+pub const CONTENDED_YIELD: Duration = Duration::from_micros(200);
+/// How long pollers stay off after they found the cores shared.
+pub const CONTENDED_PAUSE: Duration = Duration::from_secs(2);
+
+/// Polls an idle worker makes with a spin hint before it starts yielding to the OS.
+const SPINS: u32 = 4096;
+
+/// State shared by the pollers of [`with_active_workers`].
+struct Pollers {
+    done: AtomicBool,
+    alive: AtomicUsize,
+    contended_at: Mutex<Option<Instant>>,
+}
+
+/// The handle `op` gets from [`with_active_workers`].
+pub struct ActiveWorkers<'a, 's> {
+    scope: &'a rayon::Scope<'s>,
+    shared: &'s Pollers,
+    helpers: usize,
+    caller: Option<usize>,
+}
+
+impl ActiveWorkers<'_, '_> {
+    /// Restarts pollers that have stopped (cores found shared, at least
+    /// [`CONTENDED_PAUSE`] ago); cheap enough to call once per cycle.
+    pub fn keep_polling(&self) {
+        let shared = self.shared;
+        if shared.alive.load(Ordering::Acquire) >= self.helpers {
+            return;
+        }
+        let mut contended = shared.contended_at.lock().unwrap_or_else(|e| e.into_inner());
+        if contended.is_some_and(|t| t.elapsed() < CONTENDED_PAUSE) {
+            return;
+        }
+        *contended = None;
+        while shared.alive.load(Ordering::Acquire) < self.helpers {
+            shared.alive.fetch_add(1, Ordering::AcqRel);
+            let caller = self.caller;
+            self.scope.spawn(move |_| {
+                poll_for_work(shared, caller);
+                shared.alive.fetch_sub(1, Ordering::AcqRel);
+            });
+        }
+    }
+}
+
+/// A poller of [`with_active_workers`]: runs stolen jobs until `done`, or until a
+/// yield shows the cores shared. A poller picked up by the thread running `op`
+/// itself (while it waits inside a loop) returns at once, since it would otherwise
+/// spin on a flag only `op` can set.
+fn poll_for_work(shared: &Pollers, caller: Option<usize>) {
     if rayon::current_thread_index() == caller {
         return;
     }
     let mut idle = 0u32;
-    while !done.load(std::sync::atomic::Ordering::Acquire) {
+    while !shared.done.load(Ordering::Acquire) {
         match rayon::yield_now() {
             Some(rayon::Yield::Executed) => idle = 0,
-            Some(rayon::Yield::Idle) if idle < 4096 => {
+            Some(rayon::Yield::Idle) if idle < SPINS => {
                 idle += 1;
                 std::hint::spin_loop();
             }
-            Some(rayon::Yield::Idle) => std::thread::yield_now(),
+            Some(rayon::Yield::Idle) => {
+                let t = Instant::now();
+                std::thread::yield_now();
+                if t.elapsed() > CONTENDED_YIELD {
+                    *shared.contended_at.lock().unwrap_or_else(|e| e.into_inner()) = Some(Instant::now());
+                    return;
+                }
+            }
             None => return,
         }
     }
