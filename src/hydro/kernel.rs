@@ -6,6 +6,9 @@
 
 use crate::grid::{GHOST, Grid};
 use rayon::prelude::*;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::{Duration, Instant};
 
 /// Inclusive index range.
 pub type Span = (isize, isize);
@@ -110,10 +113,6 @@ pub fn with_active_workers<R: Send>(op: impl FnOnce(&ActiveWorkers) -> R + Send)
         result
     })
 }
-
-use std::sync::Mutex;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
-use std::time::{Duration, Instant};
 
 /// A yield to the OS that takes longer than this ran another thread first: the
 /// cores are shared.
@@ -312,4 +311,35 @@ pub fn superbee_slope(up: f64, donor: f64, down: f64) -> f64 {
     let (x, y) = (a.abs(), b.abs());
     let m = max(min(2.0 * x, y), min(x, 2.0 * y)).copysign(b);
     if a * b <= 0.0 { 0.0 } else { m }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Parallel loops inside `with_active_workers` give the serial result on 1 and
+    /// 2 threads, with pollers restarted every iteration and nested joins inside the
+    /// loops, and the call returns (no poller is left spinning on its flag).
+    #[test]
+    fn active_workers_run_loops_and_return() {
+        let serial: Vec<u64> = (0..200u64).map(|r| (0..5000u64).map(|i| i * i % (r + 7)).sum()).collect();
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            let sums = pool.install(|| {
+                with_active_workers(|workers| {
+                    (0..200u64)
+                        .map(|r| {
+                            workers.keep_polling();
+                            let (a, b) = rayon::join(
+                                || (0..2500u64).into_par_iter().map(|i| i * i % (r + 7)).sum::<u64>(),
+                                || (2500..5000u64).into_par_iter().map(|i| i * i % (r + 7)).sum::<u64>(),
+                            );
+                            a + b
+                        })
+                        .collect::<Vec<_>>()
+                })
+            });
+            assert_eq!(sums, serial, "{threads} threads");
+        }
+    }
 }
