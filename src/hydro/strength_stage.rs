@@ -29,6 +29,19 @@ pub struct StressState {
     tmp: [Vec<f64>; 6],
 }
 
+/// Cell-centred velocity gradient [∂u/∂x, ∂v/∂y, ∂u/∂y, ∂v/∂x] (1/s) from the
+/// velocities at the cell's nodes (ll, lr, ul, ur): differences of the two node pairs
+/// on opposite faces, averaged.
+#[inline(always)]
+fn velocity_gradient(g: &Grid, [ull, ulr, uul, uur]: [f64; 4], [vll, vlr, vul, vur]: [f64; 4]) -> [f64; 4] {
+    [
+        0.5 * ((ulr + uur) - (ull + uul)) / g.dx,
+        0.5 * ((vul + vur) - (vll + vlr)) / g.dy,
+        0.5 * ((uul + uur) - (ull + ulr)) / g.dy,
+        0.5 * ((vlr + vur) - (vll + vul)) / g.dx,
+    ]
+}
+
 impl StressState {
     /// Bytes held by the stress, damage and plastic-strain fields and their scratch.
     pub fn memory_bytes(&self) -> usize {
@@ -56,11 +69,8 @@ impl StressState {
             })
         };
         par_fill_n(g, [&mut *t0, &mut *t1, &mut *t2, &mut *t3, &mut *t4, &mut *t5], all.0, all.1, |k, _, _| {
-            let (ll, lr, ul, ur) = (k, k + 1, k + s, k + s + 1);
-            let dudx = 0.5 * ((u[lr] + u[ur]) - (u[ll] + u[ul])) / g.dx;
-            let dvdy = 0.5 * ((v[ul] + v[ur]) - (v[ll] + v[lr])) / g.dy;
-            let dudy = 0.5 * ((u[ul] + u[ur]) - (u[ll] + u[lr])) / g.dy;
-            let dvdx = 0.5 * ((v[lr] + v[ur]) - (v[ll] + v[ul])) / g.dx;
+            let corners = |a: &[f64]| [a[k], a[k + 1], a[k + s], a[k + s + 1]];
+            let [dudx, dvdy, dudy, dvdx] = velocity_gradient(g, corners(u), corners(v));
             let rate = [dudx, dvdy, 0.5 * (dudy + dvdx)];
             let spin = 0.5 * (dudy - dvdx);
             // Volume-fraction averages over the materials with strength; the yield
@@ -113,13 +123,9 @@ impl StressState {
             let (sxx, syy, sxy) = (r.at(sxx, 0), r.at(syy, 0), r.at(sxy, 0));
             for c in 0..r.n {
                 // Corners (ll, lr, ul, ur) of the time-centred velocity.
-                let u: [f64; 4] = std::array::from_fn(|n| 0.5 * (u0[n][c] + u1[n][c]));
-                let v: [f64; 4] = std::array::from_fn(|n| 0.5 * (v0[n][c] + v1[n][c]));
-                let [ll, lr, ul, ur] = [0, 1, 2, 3];
-                let dudx = 0.5 * ((u[lr] + u[ur]) - (u[ll] + u[ul])) / g.dx;
-                let dvdy = 0.5 * ((v[ul] + v[ur]) - (v[ll] + v[lr])) / g.dy;
-                let dudy = 0.5 * ((u[ul] + u[ur]) - (u[ll] + u[lr])) / g.dy;
-                let dvdx = 0.5 * ((v[lr] + v[ur]) - (v[ll] + v[ul])) / g.dx;
+                let u = std::array::from_fn(|n| 0.5 * (u0[n][c] + u1[n][c]));
+                let v = std::array::from_fn(|n| 0.5 * (v0[n][c] + v1[n][c]));
+                let [dudx, dvdy, dudy, dvdx] = velocity_gradient(g, u, v);
                 out[c] = (sxx[c] * dudx + syy[c] * dvdy + sxy[c] * (dudy + dvdx)) * vol * dt;
             }
         });
