@@ -8,7 +8,7 @@
 
 use super::advec_cell::{donor_cells, extents, spans, sweep_volumes};
 use super::interface::{HalfPlane, youngs_normal};
-use super::kernel::{par_fill, par_fill_n, par_rows, superbee_slope};
+use super::kernel::{MAX_PHASES, par_fill, par_fill_n, par_rows, superbee_slope};
 use super::materials::{F_EPS, MaterialState};
 use super::{Direction, Workspace};
 use crate::grid::{GHOST, Grid};
@@ -77,9 +77,6 @@ fn reconstruct(g: &Grid, mats: &mut MaterialState) {
         });
     }
 }
-
-/// Most phases (materials plus void) a scene may have.
-pub const MAX_PHASES: usize = 8;
 
 /// Shares of every phase (materials, then void) in a face flux out of donor `k`
 /// through a strip of width `w` (fraction of the cell) at its high (`high`) or low

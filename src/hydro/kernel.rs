@@ -10,6 +10,9 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
+/// Most phases (materials plus void) a scene may have.
+pub const MAX_PHASES: usize = 8;
+
 /// Inclusive index range.
 pub type Span = (isize, isize);
 
@@ -33,6 +36,17 @@ impl Row {
     #[inline(always)]
     pub fn at<'a>(&self, a: &'a [f64], off: isize) -> &'a [f64] {
         &a[(self.start as isize + off) as usize..][..self.n]
+    }
+
+    /// The row's windows of every material's array `a[m]`, shifted by `off`; entries
+    /// past the material count are empty. `a` has at most [`MAX_PHASES`] entries.
+    #[inline(always)]
+    pub fn at_each<'a>(&self, a: &'a [Vec<f64>], off: isize) -> [&'a [f64]; MAX_PHASES] {
+        let mut w: [&[f64]; MAX_PHASES] = [&[]; MAX_PHASES];
+        for (w, v) in w.iter_mut().zip(a) {
+            *w = self.at(v, off);
+        }
+        w
     }
 
     /// Windows of the four nodes of each cell of a row of cells: (ll, lr, ul, ur);

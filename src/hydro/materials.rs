@@ -18,7 +18,7 @@
 //! volume it gives up becomes void (SALEc `calculate_state_correct`). This is how
 //! spall and free surfaces open space in the grid.
 
-use super::kernel::{par_fill_hinted, par_fill_n, par_fill2};
+use super::kernel::{par_fill_hinted, par_fill2, par_rows};
 use crate::eos::table::TableHint;
 use crate::eos::{Eos, EquationOfState};
 use crate::grid::Grid;
@@ -186,8 +186,7 @@ impl MaterialState {
                 }));
             }
         }
-        let (vf, rho, p, c) = (&self.vf0, &self.rho0, &self.p, &self.c);
-        par_fill2(g, p_cell, c_cell, all.0, all.1, |k, _, _| partial_pressure(vf, rho, p, c, k));
+        self.cell_pressure(g, false, p_cell, c_cell);
     }
 
     /// Whether level-0 temperatures are kept (strength softening or tracers read them).
@@ -213,13 +212,15 @@ impl MaterialState {
             // Rows in parallel, collected in row order: the same list for any thread count.
             let failed: Vec<(usize, [f64; 4])> = (0..g.ny as isize)
                 .into_par_iter()
-                .flat_map_iter(|j| (0..g.nx as isize).map(move |i| g.c(i, j)))
-                .filter_map(|k| {
+                .flat_map_iter(|j| {
                     // Every limit is ≤ 0 (a stated one by validation, the strength
-                    // model's by construction), so a cell in compression needs none.
-                    if vf[k] <= F_EPS || p[k] >= 0.0 {
-                        return None;
-                    }
+                    // model's by construction), so a cell in compression needs none:
+                    // a scan of the row's windows finds the few in tension.
+                    let start = g.c(0, j);
+                    let (vf_row, p_row) = (&vf[start..][..g.nx], &p[start..][..g.nx]);
+                    (0..g.nx).filter(move |&i| !(vf_row[i] <= F_EPS || p_row[i] >= 0.0)).map(move |i| start + i)
+                })
+                .filter_map(|k| {
                     let pmin = pmin_at(k);
                     if p[k] >= pmin {
                         return None;
@@ -247,7 +248,13 @@ impl MaterialState {
     /// Recomputes the cell's partial pressure and sound speed from per-material values.
     pub fn cell_pressure(&self, g: &Grid, level1: bool, p_cell: &mut [f64], c_cell: &mut [f64]) {
         let (vf, rho) = if level1 { (&self.vf1, &self.rho1) } else { (&self.vf0, &self.rho0) };
-        par_fill2(g, p_cell, c_cell, (0, g.nx as isize - 1), (0, g.ny as isize - 1), |k, _, _| partial_pressure(vf, rho, &self.p, &self.c, k));
+        let (p, c, nm) = (&self.p, &self.c, self.count());
+        par_rows(g, [p_cell, c_cell], (0, g.nx as isize - 1), (0, g.ny as isize - 1), |r, [p_cell, c_cell]| {
+            let (vf, rho, p, c) = (r.at_each(vf, 0), r.at_each(rho, 0), r.at_each(p, 0), r.at_each(c, 0));
+            for i in 0..r.n {
+                (p_cell[i], c_cell[i]) = partial_pressure(&vf[..nm], &rho, &p, &c, i);
+            }
+        });
     }
 
     /// Mixed-cell Lagrangian update (module docs): from level `0` and the cell volume
@@ -258,22 +265,36 @@ impl MaterialState {
     pub fn mixed_pdv(&mut self, g: &Grid, dv: &[f64], q: &[f64], work: Option<&[f64]>, rho_cell: &[f64]) {
         let vol = g.cell_volume();
         let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
-        for m in 0..self.count() {
-            let (vf0, p, c) = (&self.vf0, &self.p, &self.c[m]);
-            let (rho, e) = (&self.rho0[m], &self.e0[m]);
-            par_fill_n(g, [&mut self.rho1[m], &mut self.e1[m], &mut self.vf1[m]], all.0, all.1, |k, _, _| {
-                let vm = vf0[m][k] * vol;
-                let dvk = dv[k];
-                if vm <= F_EPS * vol {
-                    return [rho[k], e[k], vm / (vol + dvk)];
+        let nm = self.count();
+        for m in 0..nm {
+            let (vf0, p_all) = (&self.vf0, &self.p);
+            let (rho, e, p, c) = (&self.rho0[m][..], &self.e0[m][..], &self.p[m][..], &self.c[m][..]);
+            par_rows(g, [&mut self.rho1[m], &mut self.e1[m], &mut self.vf1[m]], all.0, all.1, |r, [rho_new, e_new, vf_new]| {
+                let fr = r.at_each(vf0, 0);
+                let (rho, e, p, c, dv, q) = (r.at(rho, 0), r.at(e, 0), r.at(p, 0), r.at(c, 0), r.at(dv, 0), r.at(q, 0));
+                let heat_of = |c: usize| work.map_or(0.0, |w| if rho_cell[r.start + c] > 0.0 { w[r.start + c] / (rho_cell[r.start + c] * vol) } else { 0.0 });
+                for i in 0..r.n {
+                    let vm = fr[m][i] * vol;
+                    let dvk = dv[i];
+                    if vm <= F_EPS * vol {
+                        (rho_new[i], e_new[i], vf_new[i]) = (rho[i], e[i], vm / (vol + dvk));
+                        continue;
+                    }
+                    let fsum = fr[..nm].iter().fold(-0.0, |a, f| a + f[i]);
+                    let has_void = 1.0 - fsum > 1e-9;
+                    let share = if !has_void {
+                        fr[m][i] / fsum * dvk
+                    } else {
+                        let release = || release_volume(vm, p[i], rho[i], c[i]);
+                        let pm = || (0..nm).fold(-0.0, |a, n| a + fr[n][i] * p_all[n][r.start + i]);
+                        void_cell_share(fr[m][i], fsum, vol, dvk, pm, release)
+                    };
+                    let vnew = (vm + share).max(0.5 * vm);
+                    let dvm = vnew - vm;
+                    let into_void = dvk > 0.0 && dvm > 0.0 && has_void;
+                    let p_work = if into_void { release_work_pressure(p[i], rho[i], c[i], dvm / vm) } else { p[i] };
+                    (rho_new[i], e_new[i], vf_new[i]) = (rho[i] * vm / vnew, e[i] + heat_of(i) - (p_work + q[i]) * dvm / (rho[i] * vm), vnew / (vol + dvk));
                 }
-                let share = material_share(vf0, p, k, m, vol, dvk, release_volume(vm, p[m][k], rho[k], c[k]));
-                let vnew = (vm + share).max(0.5 * vm);
-                let dvm = vnew - vm;
-                let heat = work.map_or(0.0, |w| if rho_cell[k] > 0.0 { w[k] / (rho_cell[k] * vol) } else { 0.0 });
-                let into_void = dvk > 0.0 && dvm > 0.0 && holds_void(vf0, k);
-                let p_work = if into_void { release_work_pressure(p[m][k], rho[k], c[k], dvm / vm) } else { p[m][k] };
-                [rho[k] * vm / vnew, e[k] + heat - (p_work + q[k]) * dvm / (rho[k] * vm), vnew / (vol + dvk)]
             });
         }
     }
@@ -293,20 +314,19 @@ impl MaterialState {
     /// Cell mean density and specific energy from level-`1` materials.
     pub fn means_level1(&self, g: &Grid, rho_cell: &mut [f64], e_cell: &mut [f64]) {
         let (vf, rho, e) = (&self.vf1, &self.rho1, &self.e1);
-        par_fill2(g, rho_cell, e_cell, (0, g.nx as isize - 1), (0, g.ny as isize - 1), |k, _, _| {
-            let (mut m, mut me) = (0.0, 0.0);
-            for n in 0..vf.len() {
-                let mass = vf[n][k] * rho[n][k];
-                m += mass;
-                me += mass * e[n][k];
+        let nm = self.count();
+        par_rows(g, [rho_cell, e_cell], (0, g.nx as isize - 1), (0, g.ny as isize - 1), |r, [rho_cell, e_cell]| {
+            let (vf, rho, e) = (r.at_each(vf, 0), r.at_each(rho, 0), r.at_each(e, 0));
+            for i in 0..r.n {
+                let (mut m, mut me) = (0.0, 0.0);
+                for n in 0..nm {
+                    let mass = vf[n][i] * rho[n][i];
+                    m += mass;
+                    me += mass * e[n][i];
+                }
+                (rho_cell[i], e_cell[i]) = (m, if m > 0.0 { me / m } else { 0.0 });
             }
-            (m, if m > 0.0 { me / m } else { 0.0 })
         });
-    }
-
-    /// True where the cell holds void (fraction above `F_EPS`), level `0`.
-    pub fn void_fraction0(&self, k: usize) -> f64 {
-        (1.0 - self.vf0.iter().map(|v| v[k]).sum::<f64>()).max(0.0)
     }
 
     /// Pressure relaxation of void-free mixed cells (PHYSICS.md §2.3b), on level `1`:
@@ -444,8 +464,8 @@ fn porous_state_hinted<E: EquationOfState>(eos: &E, ea: Option<&EpsAlpha>, rho: 
 /// porous matrix it sits in reaches TPa and c ≈ 20 km/s, and the maximum let it set
 /// the time step of the whole grid (a third of the matrix's) although it carries no
 /// signal across the cell.
-#[inline]
-fn partial_pressure(vf: &[Vec<f64>], rho: &[Vec<f64>], p: &[Vec<f64>], c: &[Vec<f64>], k: usize) -> (f64, f64) {
+#[inline(always)]
+fn partial_pressure(vf: &[&[f64]], rho: &[&[f64]], p: &[&[f64]], c: &[&[f64]], k: usize) -> (f64, f64) {
     let (mut pc, mut stiffness, mut mass, mut present, mut only) = (0.0, 0.0, 0.0, 0, 0);
     for m in 0..vf.len() {
         let f = vf[m][k];
@@ -461,7 +481,7 @@ fn partial_pressure(vf: &[Vec<f64>], rho: &[Vec<f64>], p: &[Vec<f64>], c: &[Vec<
         0 => 0.0,
         1 => c[only][k],
         _ if mass > 0.0 => (stiffness / mass).sqrt(),
-        _ => c.iter().map(|cm| cm[k]).fold(0.0, f64::max),
+        _ => c[..vf.len()].iter().map(|cm| cm[k]).fold(0.0, f64::max),
     };
     (pc, cc)
 }
@@ -487,12 +507,6 @@ fn release_volume(vm: f64, p: f64, rho: f64, c: f64) -> f64 {
 /// full size). Limited, the release takes several steps, each from its own state.
 const MAX_RELEASE_STRAIN: f64 = 0.1;
 
-/// Whether cell `k` holds void (above the closure's 1e-9 threshold).
-#[inline]
-fn holds_void(vf: &[Vec<f64>], k: usize) -> bool {
-    1.0 - vf.iter().map(|v| v[k]).sum::<f64>() > 1e-9
-}
-
 /// Mean pressure (Pa) of a material of pressure `p`, density `rho` and sound speed
 /// `c` over a growth by the volumetric strain `strain` = ΔV/V into void: the
 /// trapezoid P − ½ρc²·ΔV/V on the same linear release path as [`release_volume`],
@@ -505,21 +519,21 @@ fn release_work_pressure(p: f64, rho: f64, c: f64, strain: f64) -> f64 {
     p - 0.5 * rho * c * c * strain
 }
 
-/// Volume change of material `m` in cell `k` under the closure of the module docs;
-/// in an expanding cell with void, at most `release` (see [`release_volume`]).
+/// Volume change of a material of fraction `f` in a cell with void (fractions
+/// summing to `fsum` < 1) under the closure of the module docs: a compression first
+/// closes the void, an expansion goes to the materials while their partial pressure
+/// `pm()` is positive, at most `release()` (see [`release_volume`]). Both are
+/// closures since only one branch needs each.
 #[inline]
-fn material_share(vf: &[Vec<f64>], p: &[Vec<f64>], k: usize, m: usize, vol: f64, dv: f64, release: f64) -> f64 {
-    let fsum: f64 = vf.iter().map(|v| v[k]).sum();
+fn void_cell_share(f: f64, fsum: f64, vol: f64, dv: f64, pm: impl Fn() -> f64, release: impl Fn() -> f64) -> f64 {
     let fvoid = 1.0 - fsum;
-    if fvoid <= 1e-9 {
-        return vf[m][k] / fsum * dv;
-    }
     if dv < 0.0 {
         let rest = dv + (-dv).min(fvoid * vol);
-        vf[m][k] / fsum * rest
+        f / fsum * rest
+    } else if pm() > 0.0 {
+        (f / fsum * dv).min(release())
     } else {
-        let pm: f64 = (0..vf.len()).map(|n| vf[n][k] * p[n][k]).sum();
-        if pm > 0.0 { (vf[m][k] / fsum * dv).min(release) } else { 0.0 }
+        0.0
     }
 }
 

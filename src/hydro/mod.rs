@@ -418,26 +418,29 @@ impl Solver {
             // longitudinal moduli over the cell's mass, as for c (`partial_pressure`).
             let g = &self.state.grid;
             let params = &m.stress.as_ref().expect("strength").params;
-            kernel::par_update(g, &mut self.state.soundspeed, (0, g.nx as isize - 1), (0, g.ny as isize - 1), |k, c| {
-                let (mut modulus, mut mass, mut present, mut single) = (0.0, 0.0, 0, 0.0);
-                for (n, p) in params.iter().enumerate() {
-                    let (f, rho) = (m.vf0[n][k], m.rho0[n][k]);
-                    if f <= materials::F_EPS || rho <= 0.0 {
-                        continue;
+            kernel::par_rows(g, [&mut self.state.soundspeed], (0, g.nx as isize - 1), (0, g.ny as isize - 1), |r, [c_cell]| {
+                let (vf, rho, c) = (r.at_each(&m.vf0, 0), r.at_each(&m.rho0, 0), r.at_each(&m.c, 0));
+                for i in 0..r.n {
+                    let (mut modulus, mut mass, mut present, mut single) = (0.0, 0.0, 0, 0.0);
+                    for (n, p) in params.iter().enumerate() {
+                        let (f, rho) = (vf[n][i], rho[n][i]);
+                        if f <= materials::F_EPS || rho <= 0.0 {
+                            continue;
+                        }
+                        let cm = c[n][i];
+                        let shear = p.as_ref().map_or(0.0, |p| crate::strength::shear_modulus(rho * cm * cm, p.poisson));
+                        modulus += f * (rho * cm * cm + 4.0 * shear / 3.0);
+                        mass += f * rho;
+                        present += 1;
+                        single = (cm * cm + 4.0 * shear / (3.0 * rho)).sqrt();
                     }
-                    let cm = m.c[n][k];
-                    let shear = p.as_ref().map_or(0.0, |p| crate::strength::shear_modulus(rho * cm * cm, p.poisson));
-                    modulus += f * (rho * cm * cm + 4.0 * shear / 3.0);
-                    mass += f * rho;
-                    present += 1;
-                    single = (cm * cm + 4.0 * shear / (3.0 * rho)).sqrt();
+                    let longitudinal = match present {
+                        0 => 0.0,
+                        1 => single,
+                        _ => (modulus / mass).sqrt(),
+                    };
+                    c_cell[i] = c_cell[i].max(longitudinal);
                 }
-                let longitudinal = match present {
-                    0 => 0.0,
-                    1 => single,
-                    _ => (modulus / mass).sqrt(),
-                };
-                c.max(longitudinal)
             });
         }
         let s = &mut self.state;
@@ -448,13 +451,16 @@ impl Solver {
             if let Some(m) = &self.materials {
                 // No artificial viscosity where the cell holds void (SALEc): a free
                 // surface or a closing gap is not a shock.
-                kernel::par_update(
-                    g,
-                    &mut s.viscosity,
-                    (0, g.nx as isize - 1),
-                    (0, g.ny as isize - 1),
-                    |k, q| if m.void_fraction0(k) > 1e-9 { 0.0 } else { q },
-                );
+                let nm = m.count();
+                kernel::par_rows(g, [&mut s.viscosity], (0, g.nx as isize - 1), (0, g.ny as isize - 1), |r, [q]| {
+                    let vf = r.at_each(&m.vf0, 0);
+                    for i in 0..r.n {
+                        let fsum = vf[..nm].iter().fold(-0.0, |a, f| a + f[i]);
+                        if (1.0 - fsum).max(0.0) > 1e-9 {
+                            q[i] = 0.0;
+                        }
+                    }
+                });
             }
         }
         timestep::cfl_limit(g, p.cfl, p.viscosity_linear, p.viscosity_quadratic, &s.soundspeed, &s.xvel0, &s.yvel0)
