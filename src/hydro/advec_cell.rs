@@ -55,13 +55,6 @@ pub fn sweep_volumes(g: &Grid, dir: Direction, first: bool, ws: &mut Workspace) 
     });
 }
 
-/// (donor, upwind, downwind) cells of face `f` for a flux of sign `flux`.
-#[inline(always)]
-pub fn donor_cells(f: usize, flux: f64, d: isize) -> (usize, usize, usize) {
-    let f = f as isize;
-    if flux > 0.0 { ((f - d) as usize, (f - 2 * d) as usize, f as usize) } else { (f as usize, (f + d) as usize, (f - d) as usize) }
-}
-
 /// Donor, upwind and downwind values of a face from the four cells around it
 /// (`w_m2, w_m1 | w_0, w_1` along the sweep, the face between `w_m1` and `w_0`),
 /// for a flux along the sweep (`fwd`) or against it. Selected, not branched to.
@@ -89,7 +82,7 @@ pub fn advec_cell(g: &Grid, dir: Direction, first: bool, rho1: &mut Vec<f64>, e1
     par_rows(g, [&mut ws.mass_flux], ir, jr, |r, [out]| {
         let flux = r.at(along_flux, 0);
         let (p_m1, p_0) = (r.at(pre, -d), r.at(pre, 0));
-        let w = [r.at(rho, -2 * d), r.at(rho, -d), r.at(rho, 0), r.at(rho, d)];
+        let w = r.face_stencil(rho, d);
         for c in 0..r.n {
             let f = flux[c];
             let fwd = f > 0.0;
@@ -103,7 +96,7 @@ pub fn advec_cell(g: &Grid, dir: Direction, first: bool, rho1: &mut Vec<f64>, e1
     par_rows(g, [&mut ws.ener_flux], ir, jr, |r, [out]| {
         let (flux, m) = (r.at(along_flux, 0), r.at(mf, 0));
         let (p_m1, p_0, r_m1, r_0) = (r.at(pre, -d), r.at(pre, 0), r.at(rho, -d), r.at(rho, 0));
-        let w = [r.at(e, -2 * d), r.at(e, -d), r.at(e, 0), r.at(e, d)];
+        let w = r.face_stencil(e, d);
         for c in 0..r.n {
             let fwd = flux[c] > 0.0;
             let (dn, up, dw) = upwind_cells(fwd, w[0][c], w[1][c], w[2][c], w[3][c]);

@@ -6,9 +6,9 @@
 //! upwind, donor and downwind cells are all pure in that material, first-order donor
 //! values next to interfaces, which keeps each material's density bounded.
 
-use super::advec_cell::{donor_cells, extents, spans, sweep_volumes};
+use super::advec_cell::{extents, spans, sweep_volumes, upwind_cells};
 use super::interface::{HalfPlane, youngs_normal};
-use super::kernel::{MAX_PHASES, par_fill, par_fill_n, par_rows, superbee_slope};
+use super::kernel::{MAX_PHASES, par_fill, par_rows, superbee_slope};
 use super::materials::{F_EPS, MaterialState};
 use super::{Direction, Workspace};
 use crate::grid::{GHOST, Grid};
@@ -174,30 +174,42 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
         let mut eflux = std::mem::take(&mut mats.eflux[m]);
         {
             let mats_ref = &*mats;
-            let (vf, rho, e) = (&mats_ref.vf1[m], &mats_ref.rho1[m], &mats_ref.e1[m]);
-            let vf_all = &mats_ref.vf1;
-            par_fill_n(g, [&mut vflux, &mut mflux, &mut eflux], fr, jr, |k, _, _| {
-                let flux = along_flux[k];
-                let (dn, up, dw) = donor_cells(k, flux, d);
-                let fd = vf[dn];
-                if fd <= F_EPS || flux == 0.0 {
-                    return [0.0, 0.0, 0.0];
+            let (vf, rho, e) = (&mats_ref.vf1[m][..], &mats_ref.rho1[m][..], &mats_ref.e1[m][..]);
+            let (vf_all, nm) = (&mats_ref.vf1, mats_ref.count());
+            par_rows(g, [&mut vflux, &mut mflux, &mut eflux], fr, jr, |r, [vm_out, mass_out, en_out]| {
+                let flux = r.at(along_flux, 0);
+                let (pre_m1, pre_0) = (r.at(pre, -d), r.at(pre, 0));
+                let (vf, rho, e) = (r.face_stencil(vf, d), r.face_stencil(rho, d), r.face_stencil(e, d));
+                let (all_m1, all_0) = (r.at_each(vf_all, -d), r.at_each(vf_all, 0));
+                for c in 0..r.n {
+                    let f = flux[c];
+                    let fwd = f > 0.0;
+                    let (fd, fu, fw) = upwind_cells(fwd, vf[0][c], vf[1][c], vf[2][c], vf[3][c]);
+                    if fd <= F_EPS || f == 0.0 {
+                        (vm_out[c], mass_out[c], en_out[c]) = (0.0, 0.0, 0.0);
+                        continue;
+                    }
+                    let pre_d = if fwd { pre_m1[c] } else { pre_0[c] };
+                    let w = (f.abs() / pre_d).min(1.0);
+                    // The whole flux only when no other material is in the donor: a trace
+                    // below 1 − PURE of another one still takes its own share, and the
+                    // shares of one face must sum to 1 (they summed to 1 + 1e-9, and the
+                    // receiving cell's fractions above 1).
+                    let donor_all = if fwd { &all_m1 } else { &all_0 };
+                    let alone = fd >= PURE && (0..nm).all(|n| n == m || donor_all[n][c] <= F_EPS);
+                    let dn = if fwd { r.start + c - d as usize } else { r.start + c };
+                    let share = if alone { 1.0 } else { face_shares(mats_ref, dir, dn, w, fwd)[m] };
+                    let vm = f * share;
+                    let smooth = fd >= PURE && fu >= PURE && fw >= PURE;
+                    let (rho_d, rho_u, rho_w) = upwind_cells(fwd, rho[0][c], rho[1][c], rho[2][c], rho[3][c]);
+                    let rho_f = if smooth { rho_d + 0.5 * (1.0 - w) * superbee_slope(rho_u, rho_d, rho_w) } else { rho_d };
+                    let mass = vm * rho_f;
+                    let mm = rho_d * fd * pre_d;
+                    let sm = if mm > 0.0 { (mass.abs() / mm).min(1.0) } else { 0.0 };
+                    let (e_d, e_u, e_w) = upwind_cells(fwd, e[0][c], e[1][c], e[2][c], e[3][c]);
+                    let e_f = if smooth { e_d + 0.5 * (1.0 - sm) * superbee_slope(e_u, e_d, e_w) } else { e_d };
+                    (vm_out[c], mass_out[c], en_out[c]) = (vm, mass, mass * e_f);
                 }
-                let w = (flux.abs() / pre[dn]).min(1.0);
-                // The whole flux only when no other material is in the donor: a trace
-                // below 1 − PURE of another one still takes its own share, and the
-                // shares of one face must sum to 1 (they summed to 1 + 1e-9, and the
-                // receiving cell's fractions above 1).
-                let alone = fd >= PURE && (0..vf_all.len()).all(|n| n == m || vf_all[n][dn] <= F_EPS);
-                let share = if alone { 1.0 } else { face_shares(mats_ref, dir, dn, w, flux > 0.0)[m] };
-                let vm = flux * share;
-                let smooth = fd >= PURE && vf[up] >= PURE && vf[dw] >= PURE;
-                let rho_f = if smooth { rho[dn] + 0.5 * (1.0 - w) * superbee_slope(rho[up], rho[dn], rho[dw]) } else { rho[dn] };
-                let mass = vm * rho_f;
-                let mm = rho[dn] * fd * pre[dn];
-                let sm = if mm > 0.0 { (mass.abs() / mm).min(1.0) } else { 0.0 };
-                let e_f = if smooth { e[dn] + 0.5 * (1.0 - sm) * superbee_slope(e[up], e[dn], e[dw]) } else { e[dn] };
-                [vm, mass, mass * e_f]
             });
         }
         mats.vflux[di][m] = vflux;
@@ -206,7 +218,13 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
     }
     {
         let mf = &mats.mflux;
-        par_fill(g, &mut ws.mass_flux, fr, jr, |k, _, _| mf.iter().map(|a| a[k]).sum());
+        let nm = mats.count();
+        par_rows(g, [&mut ws.mass_flux], fr, jr, |r, [out]| {
+            let mf = r.at_each(mf, 0);
+            for c in 0..r.n {
+                out[c] = mf[..nm].iter().map(|a| a[c]).sum();
+            }
+        });
     }
 
     // Per-material update of volume, mass and energy on interior cells.

@@ -38,6 +38,13 @@ impl Row {
         &a[(self.start as isize + off) as usize..][..self.n]
     }
 
+    /// Windows of the four cells around each face of a row of faces along the sweep
+    /// offset `d` (`w_m2, w_m1 | w_0, w_1`), for [`super::advec_cell::upwind_cells`].
+    #[inline(always)]
+    pub fn face_stencil<'a>(&self, a: &'a [f64], d: isize) -> [&'a [f64]; 4] {
+        [self.at(a, -2 * d), self.at(a, -d), self.at(a, 0), self.at(a, d)]
+    }
+
     /// The row's windows of every material's array `a[m]`, shifted by `off`; entries
     /// past the material count are empty. `a` has at most [`MAX_PHASES`] entries.
     #[inline(always)]

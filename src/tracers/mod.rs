@@ -161,39 +161,51 @@ impl Tracers {
 
     fn move_with(&mut self, g: &Grid, flow: &Flow, mats: &MaterialState) {
         let motion = self.motion;
-        self.x.par_iter_mut().zip(self.y.par_iter_mut()).zip(self.material.par_iter()).for_each(|((x, y), &m)| {
-            let (nx, ny) = match motion {
-                Motion::Velocity => flow.by_velocity(g, *x, *y),
-                Motion::Material => flow.by_material_flux(g, mats, m as usize, *x, *y),
-            };
-            *x = nx;
-            *y = ny;
+        let chunks = (self.x.par_chunks_mut(CHUNK), self.y.par_chunks_mut(CHUNK), self.material.par_chunks(CHUNK));
+        chunks.into_par_iter().for_each(|(x, y, material)| {
+            for ((x, y), &m) in x.iter_mut().zip(y.iter_mut()).zip(material) {
+                (*x, *y) = match motion {
+                    Motion::Velocity => flow.by_velocity(g, *x, *y),
+                    Motion::Material => flow.by_material_flux(g, mats, m as usize, *x, *y),
+                };
+            }
         });
     }
 
     /// Own-material state at each tracer's cell, current volume, and peaks.
     fn observe(&mut self, g: &Grid, mats: &MaterialState, time: f64, state: fn(&MaterialState, usize, usize) -> (f64, f64, f64)) {
         let (x, y, material, mass) = (&self.x, &self.y, &self.material, &self.mass);
-        (&mut self.pressure, &mut self.temperature, &mut self.porosity, &mut self.volume)
-            .into_par_iter()
-            .zip((&mut self.peak_pressure, &mut self.peak_pressure_time, &mut self.peak_temperature, &mut self.peak_temperature_time).into_par_iter())
-            .enumerate()
-            .for_each(|(n, ((p, t, phi, vol), (pp, ppt, pt, ptt)))| {
+        let current = (
+            self.pressure.par_chunks_mut(CHUNK),
+            self.temperature.par_chunks_mut(CHUNK),
+            self.porosity.par_chunks_mut(CHUNK),
+            self.volume.par_chunks_mut(CHUNK),
+        );
+        let peaks = (
+            self.peak_pressure.par_chunks_mut(CHUNK),
+            self.peak_pressure_time.par_chunks_mut(CHUNK),
+            self.peak_temperature.par_chunks_mut(CHUNK),
+            self.peak_temperature_time.par_chunks_mut(CHUNK),
+        );
+        (current.into_par_iter(), peaks.into_par_iter()).into_par_iter().enumerate().for_each(|(chunk, ((p, t, phi, vol), (pp, ppt, pt, ptt)))| {
+            for q in 0..p.len() {
+                let n = chunk * CHUNK + q;
                 let m = material[n] as usize;
                 let cell = cell_of(g, x[n], y[n]).filter(|&k| mats.vf0[m][k] > F_EPS);
                 let Some(k) = cell else {
-                    (*p, *t, *phi) = (f64::NAN, f64::NAN, f64::NAN);
-                    return;
+                    (p[q], t[q], phi[q]) = (f64::NAN, f64::NAN, f64::NAN);
+                    continue;
                 };
-                (*p, *t, *phi) = state(mats, m, k);
-                *vol = mass[n] / mats.rho0[m][k];
-                if *p > *pp {
-                    (*pp, *ppt) = (*p, time);
+                (p[q], t[q], phi[q]) = state(mats, m, k);
+                vol[q] = mass[n] / mats.rho0[m][k];
+                if p[q] > pp[q] {
+                    (pp[q], ppt[q]) = (p[q], time);
                 }
-                if *t > *pt {
-                    (*pt, *ptt) = (*t, time);
+                if t[q] > pt[q] {
+                    (pt[q], ptt[q]) = (t[q], time);
                 }
-            });
+            }
+        });
     }
 
     /// Share of tracers in a cell that holds none of their material.
@@ -210,6 +222,10 @@ impl Tracers {
 pub fn cell_of(g: &Grid, x: f64, y: f64) -> Option<usize> {
     motion::cell_ij(g, x, y).map(|(i, j)| g.c(i, j))
 }
+
+/// Tracers per parallel task: the per-tracer work is a few hundred instructions,
+/// too little to split further.
+const CHUNK: usize = 1024;
 
 fn dominant_material(mats: &MaterialState, k: usize) -> Option<usize> {
     (0..mats.count()).filter(|&m| mats.vf0[m][k] > F_EPS).max_by(|&a, &b| mats.vf0[a][k].total_cmp(&mats.vf0[b][k]).then(b.cmp(&a)))
