@@ -242,26 +242,6 @@ pub fn par_fill_n<const N: usize>(g: &Grid, outs: [&mut [f64]; N], ir: Span, jr:
     });
 }
 
-/// `outs[n][idx] = f(idx, hint)[n]` over `ir × jr`, with a per-row search hint handed to `f`
-/// (each row starts from the default hint, so results do not depend on threads).
-pub fn par_fill_hinted<const N: usize>(
-    g: &Grid,
-    outs: [&mut [f64]; N],
-    ir: Span,
-    jr: Span,
-    f: impl Fn(usize, &mut crate::eos::table::TableHint) -> [f64; N] + Sync + Send,
-) {
-    par_rows(g, outs, ir, jr, |r, mut o| {
-        let mut hint = crate::eos::table::TableHint::default();
-        for c in 0..r.n {
-            let v = f(r.start + c, &mut hint);
-            for (w, x) in o.iter_mut().zip(v) {
-                w[c] = x;
-            }
-        }
-    });
-}
-
 /// `out[idx] = f(idx, out[idx])` over `ir × jr` (in-place update).
 pub fn par_update(g: &Grid, out: &mut [f64], ir: Span, jr: Span, f: impl Fn(usize, f64) -> f64 + Sync) {
     par_rows(g, [out], ir, jr, |r, [o]| {

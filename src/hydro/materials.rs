@@ -18,7 +18,7 @@
 //! volume it gives up becomes void (SALEc `calculate_state_correct`). This is how
 //! spall and free surfaces open space in the grid.
 
-use super::kernel::{par_fill_hinted, par_fill2, par_rows};
+use super::kernel::par_rows;
 use crate::eos::table::TableHint;
 use crate::eos::{Eos, EquationOfState};
 use crate::grid::Grid;
@@ -171,18 +171,18 @@ impl MaterialState {
     /// Per-material P, c (level `0` fields) and the cell's partial pressure
     /// Σ f_m P_m and sound speed max_m c_m (over present materials).
     pub fn eos(&mut self, g: &Grid, p_cell: &mut [f64], c_cell: &mut [f64]) {
-        let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
         let with_t = self.needs_temperature();
         for m in 0..self.count() {
             let (vf, rho, e, eos, alpha) = (&self.vf0[m], &self.rho0[m], &self.e0[m], &self.eos[m], &self.alpha0[m]);
             let ea = self.porosity[m].as_ref();
+            let fields = (&vf[..], &rho[..], &e[..], &alpha[..]);
             if with_t {
-                crate::with_eos!(eos, model => par_fill_hinted(g, [&mut self.p[m], &mut self.c[m], &mut self.t[m]], all.0, all.1, |k, hint| {
-                    if vf[k] > F_EPS { porous_state_t(model, ea, rho[k], e[k], alpha.get(k).copied().unwrap_or(1.0), hint).into() } else { [0.0; 3] }
+                crate::with_eos!(eos, model => present_rows(g, fields, [&mut self.p[m], &mut self.c[m], &mut self.t[m]], |rho, e, alpha, hint| {
+                    porous_state_t(model, ea, rho, e, alpha, hint).into()
                 }));
             } else {
-                crate::with_eos!(eos, model => par_fill_hinted(g, [&mut self.p[m], &mut self.c[m]], all.0, all.1, |k, hint| {
-                    if vf[k] > F_EPS { porous_state_hinted(model, ea, rho[k], e[k], alpha.get(k).copied().unwrap_or(1.0), hint).into() } else { [0.0; 2] }
+                crate::with_eos!(eos, model => present_rows(g, fields, [&mut self.p[m], &mut self.c[m]], |rho, e, alpha, hint| {
+                    porous_state_hinted(model, ea, rho, e, alpha, hint).into()
                 }));
             }
         }
@@ -301,12 +301,11 @@ impl MaterialState {
 
     /// Per-material P, c at level `1` (after the predictor).
     pub fn eos_level1(&mut self, g: &Grid) {
-        let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
         for m in 0..self.count() {
             let (vf, rho, e, eos, alpha) = (&self.vf1[m], &self.rho1[m], &self.e1[m], &self.eos[m], &self.alpha0[m]);
             let ea = self.porosity[m].as_ref();
-            crate::with_eos!(eos, model => par_fill_hinted(g, [&mut self.p[m], &mut self.c[m]], all.0, all.1, |k, hint| {
-                if vf[k] > F_EPS { porous_state_hinted(model, ea, rho[k], e[k], alpha.get(k).copied().unwrap_or(1.0), hint).into() } else { [0.0; 2] }
+            crate::with_eos!(eos, model => present_rows(g, (vf, rho, e, alpha), [&mut self.p[m], &mut self.c[m]], |rho, e, alpha, hint| {
+                porous_state_hinted(model, ea, rho, e, alpha, hint).into()
             }));
         }
     }
@@ -398,12 +397,16 @@ impl MaterialState {
         for m in 0..self.count() {
             let Some(ea) = self.porosity[m].clone() else { continue };
             let (vf, r0, r1, a0, e0) = (&self.vf1[m], &self.rho0[m], &self.rho1[m], &self.alpha0[m], &self.epsv0[m]);
-            par_fill2(g, &mut self.alpha1[m], &mut self.epsv1[m], all.0, all.1, |k, _, _| {
-                if vf[k] <= F_EPS || r1[k] <= 0.0 || r0[k] <= 0.0 {
-                    return (a0[k], e0[k]);
+            par_rows(g, [&mut self.alpha1[m], &mut self.epsv1[m]], all.0, all.1, |r, [a1, e1]| {
+                let (vf, r0, r1, a0, e0) = (r.at(vf, 0), r.at(r0, 0), r.at(r1, 0), r.at(a0, 0), r.at(e0, 0));
+                for c in 0..r.n {
+                    (a1[c], e1[c]) = if vf[c] <= F_EPS || r1[c] <= 0.0 || r0[c] <= 0.0 {
+                        (a0[c], e0[c])
+                    } else {
+                        let d_eps = (r0[c] / r1[c]).ln();
+                        (ea.update(a0[c], e0[c], d_eps), e0[c] + d_eps)
+                    };
                 }
-                let d_eps = (r0[k] / r1[k]).ln();
-                (ea.update(a0[k], e0[k], d_eps), e0[k] + d_eps)
             });
         }
     }
@@ -416,6 +419,29 @@ impl MaterialState {
         std::mem::swap(&mut self.rho0, &mut self.rho1);
         std::mem::swap(&mut self.e0, &mut self.e1);
     }
+}
+
+/// `outs ← state(ρ, e, α, hint)` over the interior cells where a material of
+/// fractions, densities, energies and distensions `(vf, rho, e, alpha)` is present,
+/// zeros elsewhere; α = 1 where `alpha` is empty (a non-porous material). One table
+/// search hint per row, so results do not depend on the thread count.
+fn present_rows<const N: usize>(
+    g: &Grid,
+    (vf, rho, e, alpha): (&[f64], &[f64], &[f64], &[f64]),
+    outs: [&mut [f64]; N],
+    state: impl Fn(f64, f64, f64, &mut TableHint) -> [f64; N] + Sync,
+) {
+    par_rows(g, outs, (0, g.nx as isize - 1), (0, g.ny as isize - 1), |r, mut outs| {
+        let (vf, rho, e) = (r.at(vf, 0), r.at(rho, 0), r.at(e, 0));
+        let alpha = (!alpha.is_empty()).then(|| r.at(alpha, 0));
+        let mut hint = TableHint::default();
+        for c in 0..r.n {
+            let v = if vf[c] > F_EPS { state(rho[c], e[c], alpha.map_or(1.0, |a| a[c]), &mut hint) } else { [0.0; N] };
+            for (o, x) in outs.iter_mut().zip(v) {
+                o[c] = x;
+            }
+        }
+    });
 }
 
 /// Pressure and sound speed of a material of bulk density `rho` and distension

@@ -751,7 +751,12 @@ impl Solver {
                 // The same specific heat for every material of the cell.
                 let heat = &self.ws.heat;
                 for (e, vf) in m.e1.iter_mut().zip(&m.vf1) {
-                    kernel::par_update(&g, e, (0, g.nx as isize - 1), (0, g.ny as isize - 1), |k, x| if vf[k] > 0.0 { x + heat[k] } else { x });
+                    kernel::par_rows(&g, [e], (0, g.nx as isize - 1), (0, g.ny as isize - 1), |r, [e]| {
+                        let (vf, heat) = (r.at(vf, 0), r.at(heat, 0));
+                        for c in 0..r.n {
+                            e[c] = if vf[c] > 0.0 { e[c] + heat[c] } else { e[c] };
+                        }
+                    });
                     self.bc.fill_cells(&g, e);
                 }
             }
