@@ -42,14 +42,22 @@ fn reconstruct(g: &Grid, mats: &mut MaterialState) {
             w[n] = &v[r * s..(r + 1) * s];
         }
         let w = &w[..phases - 1];
-        for c in (ir.0 + gi) as usize..=(ir.1 + gi) as usize {
-            let (mut present, mut total) = (0u32, 0.0);
-            for f in w.iter().map(|w| w[c]) {
-                present += u32::from(f > F_EPS);
-                total += f;
+        // In blocks, material by material, so that the counting loops vectorise.
+        const BLOCK: usize = 64;
+        let (first, last) = ((ir.0 + gi) as usize, (ir.1 + gi) as usize);
+        for start in (first..=last).step_by(BLOCK) {
+            let len = BLOCK.min(last + 1 - start);
+            let (mut present, mut total) = ([0u8; BLOCK], [0.0; BLOCK]);
+            for f in w.iter().map(|w| &w[start..][..len]) {
+                for c in 0..len {
+                    present[c] += u8::from(f[c] > F_EPS);
+                    total[c] += f[c];
+                }
             }
-            present += u32::from((1.0 - total).max(0.0) > F_EPS);
-            row[c] = u8::from(present > 1);
+            for c in 0..len {
+                let with_void = present[c] + u8::from((1.0 - total[c]).max(0.0) > F_EPS);
+                row[start + c] = u8::from(with_void > 1);
+            }
         }
     });
     let mixed = &mats.mixed;
@@ -59,11 +67,9 @@ fn reconstruct(g: &Grid, mats: &mut MaterialState) {
             if j < jr.0 || j > jr.1 {
                 return;
             }
-            for i in ir.0..=ir.1 {
+            for i in mixed_in_row(&mixed[r * s..(r + 1) * s], (ir.0 + gi) as usize, (ir.1 + gi) as usize) {
+                let i = i as isize - gi;
                 let k = g.idx(i, j);
-                if mixed[k] == 0 {
-                    continue;
-                }
                 let f = phase_fraction(vf, n, k);
                 let mut block = [[0.0; 3]; 3];
                 for (r3, dj) in (-1..=1).enumerate() {
@@ -76,6 +82,15 @@ fn reconstruct(g: &Grid, mats: &mut MaterialState) {
             }
         });
     }
+}
+
+/// Columns `first..=last` of a row of mixed-cell flags that are set, found eight
+/// flags at a time (mixed cells are few: the interfaces).
+fn mixed_in_row(row: &[u8], first: usize, last: usize) -> impl Iterator<Item = usize> + '_ {
+    let row = &row[first..=last];
+    row.chunks(8).enumerate().filter(|(_, c)| c.iter().fold(0u8, |a, &b| a | b) != 0).flat_map(move |(n, c)| {
+        c.iter().enumerate().filter(|(_, f)| **f != 0).map(move |(i, _)| first + n * 8 + i)
+    })
 }
 
 /// Shares of every phase (materials, then void) in a face flux out of donor `k`

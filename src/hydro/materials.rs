@@ -251,8 +251,9 @@ impl MaterialState {
         let (p, c, nm) = (&self.p, &self.c, self.count());
         par_rows(g, [p_cell, c_cell], (0, g.nx as isize - 1), (0, g.ny as isize - 1), |r, [p_cell, c_cell]| {
             let (vf, rho, p, c) = (r.at_each(vf, 0), r.at_each(rho, 0), r.at_each(p, 0), r.at_each(c, 0));
-            for i in 0..r.n {
-                (p_cell[i], c_cell[i]) = partial_pressure(&vf[..nm], &rho, &p, &c, i);
+            for start in (0..r.n).step_by(BLOCK) {
+                let len = BLOCK.min(r.n - start);
+                partial_pressure(&vf[..nm], &rho, &p, &c, start, &mut p_cell[start..][..len], &mut c_cell[start..][..len]);
             }
         });
     }
@@ -315,15 +316,21 @@ impl MaterialState {
         let (vf, rho, e) = (&self.vf1, &self.rho1, &self.e1);
         let nm = self.count();
         par_rows(g, [rho_cell, e_cell], (0, g.nx as isize - 1), (0, g.ny as isize - 1), |r, [rho_cell, e_cell]| {
-            let (vf, rho, e) = (r.at_each(vf, 0), r.at_each(rho, 0), r.at_each(e, 0));
-            for i in 0..r.n {
-                let (mut m, mut me) = (0.0, 0.0);
-                for n in 0..nm {
-                    let mass = vf[n][i] * rho[n][i];
-                    m += mass;
-                    me += mass * e[n][i];
+            // Material by material, summing in material order as a per-cell loop
+            // would, so that the loops vectorise: rho_cell holds the mass, e_cell
+            // the energy until the last loop.
+            rho_cell.fill(0.0);
+            e_cell.fill(0.0);
+            for n in 0..nm {
+                let (vf, rho, e) = (r.at(&vf[n], 0), r.at(&rho[n], 0), r.at(&e[n], 0));
+                for i in 0..r.n {
+                    let mass = vf[i] * rho[i];
+                    rho_cell[i] += mass;
+                    e_cell[i] += mass * e[i];
                 }
-                (rho_cell[i], e_cell[i]) = (m, if m > 0.0 { me / m } else { 0.0 });
+            }
+            for i in 0..r.n {
+                e_cell[i] = if rho_cell[i] > 0.0 { e_cell[i] / rho_cell[i] } else { 0.0 };
             }
         });
     }
@@ -491,26 +498,36 @@ fn porous_state_hinted<E: EquationOfState>(eos: &E, ea: Option<&EpsAlpha>, rho: 
 /// the time step of the whole grid (a third of the matrix's) although it carries no
 /// signal across the cell.
 #[inline(always)]
-fn partial_pressure(vf: &[&[f64]], rho: &[&[f64]], p: &[&[f64]], c: &[&[f64]], k: usize) -> (f64, f64) {
-    let (mut pc, mut stiffness, mut mass, mut present, mut only) = (0.0, 0.0, 0.0, 0, 0);
+fn partial_pressure(vf: &[&[f64]], rho: &[&[f64]], p: &[&[f64]], c: &[&[f64]], start: usize, p_cell: &mut [f64], c_cell: &mut [f64]) {
+    // Material by material over a block of cells, summing in material order as a
+    // per-cell loop would (adding 0.0 for an absent material leaves a sum that
+    // starts at +0.0 unchanged), so that the loops vectorise.
+    let len = p_cell.len();
+    let (mut stiffness, mut mass, mut present, mut only) = ([0.0; BLOCK], [0.0; BLOCK], [0u8; BLOCK], [0u8; BLOCK]);
+    p_cell.fill(0.0);
     for m in 0..vf.len() {
-        let f = vf[m][k];
-        if f > F_EPS {
-            pc += f * p[m][k];
-            stiffness += f * rho[m][k] * c[m][k] * c[m][k];
-            mass += f * rho[m][k];
-            present += 1;
-            only = m;
+        let (f, rho, p, c) = (&vf[m][start..][..len], &rho[m][start..][..len], &p[m][start..][..len], &c[m][start..][..len]);
+        for k in 0..len {
+            let on = f[k] > F_EPS;
+            p_cell[k] += if on { f[k] * p[k] } else { 0.0 };
+            stiffness[k] += if on { f[k] * rho[k] * c[k] * c[k] } else { 0.0 };
+            mass[k] += if on { f[k] * rho[k] } else { 0.0 };
+            present[k] += u8::from(on);
+            only[k] = if on { m as u8 } else { only[k] };
         }
     }
-    let cc = match present {
-        0 => 0.0,
-        1 => c[only][k],
-        _ if mass > 0.0 => (stiffness / mass).sqrt(),
-        _ => c[..vf.len()].iter().map(|cm| cm[k]).fold(0.0, f64::max),
-    };
-    (pc, cc)
+    for k in 0..len {
+        c_cell[k] = match present[k] {
+            0 => 0.0,
+            1 => c[only[k] as usize][start + k],
+            _ if mass[k] > 0.0 => (stiffness[k] / mass[k]).sqrt(),
+            _ => c[..vf.len()].iter().map(|cm| cm[start + k]).fold(0.0, f64::max),
+        };
+    }
 }
+
+/// Cells per block of the material-by-material loops.
+const BLOCK: usize = 64;
 
 /// The growth in volume (m² per m) that brings a material of volume `vm`, pressure
 /// `p`, density `rho` and sound speed `c` to zero pressure, to first order
