@@ -88,9 +88,10 @@ fn reconstruct(g: &Grid, mats: &mut MaterialState) {
 /// flags at a time (mixed cells are few: the interfaces).
 fn mixed_in_row(row: &[u8], first: usize, last: usize) -> impl Iterator<Item = usize> + '_ {
     let row = &row[first..=last];
-    row.chunks(8).enumerate().filter(|(_, c)| c.iter().fold(0u8, |a, &b| a | b) != 0).flat_map(move |(n, c)| {
-        c.iter().enumerate().filter(|(_, f)| **f != 0).map(move |(i, _)| first + n * 8 + i)
-    })
+    row.chunks(8)
+        .enumerate()
+        .filter(|(_, c)| c.iter().fold(0u8, |a, &b| a | b) != 0)
+        .flat_map(move |(n, c)| c.iter().enumerate().filter(|(_, f)| **f != 0).map(move |(i, _)| first + n * 8 + i))
 }
 
 /// Shares of every phase (materials, then void) in a face flux out of donor `k`

@@ -272,29 +272,45 @@ impl MaterialState {
             let (rho, e, p, c) = (&self.rho0[m][..], &self.e0[m][..], &self.p[m][..], &self.c[m][..]);
             par_rows(g, [&mut self.rho1[m], &mut self.e1[m], &mut self.vf1[m]], all.0, all.1, |r, [rho_new, e_new, vf_new]| {
                 let fr = r.at_each(vf0, 0);
-                let (rho, e, p, c, dv, q) = (r.at(rho, 0), r.at(e, 0), r.at(p, 0), r.at(c, 0), r.at(dv, 0), r.at(q, 0));
-                let heat_of = |c: usize| work.map_or(0.0, |w| if rho_cell[r.start + c] > 0.0 { w[r.start + c] / (rho_cell[r.start + c] * vol) } else { 0.0 });
-                for i in 0..r.n {
-                    let vm = fr[m][i] * vol;
-                    let dvk = dv[i];
-                    if vm <= F_EPS * vol {
-                        (rho_new[i], e_new[i], vf_new[i]) = (rho[i], e[i], vm / (vol + dvk));
-                        continue;
+                let (own, rho, e, p, c, dv, q) = (fr[m], r.at(rho, 0), r.at(e, 0), r.at(p, 0), r.at(c, 0), r.at(dv, 0), r.at(q, 0));
+                let heat = work.map(|w| (r.at(w, 0), r.at(rho_cell, 0)));
+                for start in (0..r.n).step_by(BLOCK) {
+                    let len = BLOCK.min(r.n - start);
+                    let (mut fsum, mut heat_of) = ([-0.0; BLOCK], [0.0; BLOCK]);
+                    for f in &fr[..nm] {
+                        for i in 0..len {
+                            fsum[i] += f[start + i];
+                        }
                     }
-                    let fsum = fr[..nm].iter().fold(-0.0, |a, f| a + f[i]);
-                    let has_void = 1.0 - fsum > 1e-9;
-                    let share = if !has_void {
-                        fr[m][i] / fsum * dvk
-                    } else {
-                        let release = || release_volume(vm, p[i], rho[i], c[i]);
-                        let pm = || (0..nm).fold(-0.0, |a, n| a + fr[n][i] * p_all[n][r.start + i]);
-                        void_cell_share(fr[m][i], fsum, vol, dvk, pm, release)
-                    };
-                    let vnew = (vm + share).max(0.5 * vm);
-                    let dvm = vnew - vm;
-                    let into_void = dvk > 0.0 && dvm > 0.0 && has_void;
-                    let p_work = if into_void { release_work_pressure(p[i], rho[i], c[i], dvm / vm) } else { p[i] };
-                    (rho_new[i], e_new[i], vf_new[i]) = (rho[i] * vm / vnew, e[i] + heat_of(i) - (p_work + q[i]) * dvm / (rho[i] * vm), vnew / (vol + dvk));
+                    if let Some((w, rho_cell)) = heat {
+                        for i in 0..len {
+                            let k = start + i;
+                            heat_of[i] = if rho_cell[k] > 0.0 { w[k] / (rho_cell[k] * vol) } else { 0.0 };
+                        }
+                    }
+                    // Every cell as if it held no void (selected, so the loop vectorises) ...
+                    for i in 0..len {
+                        let k = start + i;
+                        let (vm, dvk) = (own[k] * vol, dv[k]);
+                        let vnew = (vm + own[k] / fsum[i] * dvk).max(0.5 * vm);
+                        let dvm = vnew - vm;
+                        let present = (rho[k] * vm / vnew, e[k] + heat_of[i] - (p[k] + q[k]) * dvm / (rho[k] * vm), vnew / (vol + dvk));
+                        (rho_new[k], e_new[k], vf_new[k]) = if vm <= F_EPS * vol { (rho[k], e[k], vm / (vol + dvk)) } else { present };
+                    }
+                    // ... then the cells that hold the material and void.
+                    for i in 0..len {
+                        let k = start + i;
+                        let (vm, dvk) = (own[k] * vol, dv[k]);
+                        if vm <= F_EPS * vol || 1.0 - fsum[i] <= 1e-9 {
+                            continue;
+                        }
+                        let release = || release_volume(vm, p[k], rho[k], c[k]);
+                        let pm = || (0..nm).fold(-0.0, |a, n| a + fr[n][k] * p_all[n][r.start + k]);
+                        let vnew = (vm + void_cell_share(own[k], fsum[i], vol, dvk, pm, release)).max(0.5 * vm);
+                        let dvm = vnew - vm;
+                        let p_work = if dvk > 0.0 && dvm > 0.0 { release_work_pressure(p[k], rho[k], c[k], dvm / vm) } else { p[k] };
+                        (rho_new[k], e_new[k], vf_new[k]) = (rho[k] * vm / vnew, e[k] + heat_of[i] - (p_work + q[k]) * dvm / (rho[k] * vm), vnew / (vol + dvk));
+                    }
                 }
             });
         }
