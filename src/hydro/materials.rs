@@ -278,14 +278,15 @@ impl MaterialState {
                     let len = BLOCK.min(r.n - start);
                     let (mut fsum, mut heat_of) = ([-0.0; BLOCK], [0.0; BLOCK]);
                     for f in &fr[..nm] {
+                        let f = &f[start..][..len];
                         for i in 0..len {
-                            fsum[i] += f[start + i];
+                            fsum[i] += f[i];
                         }
                     }
                     if let Some((w, rho_cell)) = heat {
+                        let (w, rho_cell) = (&w[start..][..len], &rho_cell[start..][..len]);
                         for i in 0..len {
-                            let k = start + i;
-                            heat_of[i] = if rho_cell[k] > 0.0 { w[k] / (rho_cell[k] * vol) } else { 0.0 };
+                            heat_of[i] = if rho_cell[i] > 0.0 { w[i] / (rho_cell[i] * vol) } else { 0.0 };
                         }
                     }
                     // Every cell as if it held no void (selected, so the loop vectorises) ...
@@ -298,6 +299,9 @@ impl MaterialState {
                         (rho_new[k], e_new[k], vf_new[k]) = if vm <= F_EPS * vol { (rho[k], e[k], vm / (vol + dvk)) } else { present };
                     }
                     // ... then the cells that hold the material and void.
+                    if !fsum[..len].iter().fold(false, |any, &f| any | (1.0 - f > 1e-9)) {
+                        continue;
+                    }
                     for i in 0..len {
                         let k = start + i;
                         let (vm, dvk) = (own[k] * vol, dv[k]);

@@ -582,14 +582,14 @@ impl Solver {
     /// EOS that cycle would begin with is computed here instead (`eos_fresh`), once.
     fn move_tracers(&mut self, dt: f64) {
         let Some(mut t) = self.tracers.take() else { return };
-        if let (Some(flow), Some(m)) = (self.tracer_flow(dt), self.materials.as_ref()) {
-            t.advance_cached(&self.state.grid, &flow, m);
-        }
         if self.materials.is_some() {
+            // The EOS reads no tracer and the move no pressure: the EOS can come
+            // first, and each tracer then moves and observes in one pass.
             self.material_eos();
             self.eos_fresh = true;
-            let m = self.materials.as_ref().expect("materials");
-            t.observe_cached(&self.state.grid, m, self.state.time);
+        }
+        if let (Some(flow), Some(m)) = (self.tracer_flow(dt), self.materials.as_ref()) {
+            t.advance_cached(&self.state.grid, &flow, m, self.state.time);
         }
         self.tracers = Some(t);
     }

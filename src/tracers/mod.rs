@@ -129,9 +129,6 @@ impl Tracers {
         self.x.is_empty()
     }
 
-    /// Stage `tracers`: moves every tracer over the step just taken (`flow`), then
-    /// reads its material's state at the new position and updates the peaks at
-    /// model time `time`.
     /// Bytes held by the tracer arrays.
     pub fn memory_bytes(&self) -> usize {
         let f64s = [&self.x, &self.y, &self.x0, &self.y0, &self.mass, &self.volume0, &self.volume, &self.pressure, &self.temperature, &self.porosity]
@@ -142,39 +139,25 @@ impl Tracers {
         f64s + self.material.capacity() * 2 + self.plate.capacity()
     }
 
+    /// Stage `tracers`: moves every tracer over the step just taken (`flow`), then
+    /// reads its material's state at the new position and updates the peaks at
+    /// model time `time`.
     pub fn advance(&mut self, g: &Grid, flow: &Flow, mats: &MaterialState, time: f64) {
-        self.move_with(g, flow, mats);
-        self.observe(g, mats, time, own_state);
+        self.move_and_observe(g, flow, mats, time, own_state);
     }
 
-    /// As [`Tracers::advance`], for the solver's own tracers: moves them, and observes
-    /// the level-0 pressure and temperature the solver has just computed for the next
-    /// cycle (`MaterialState::p`, `t`), instead of looking the EOS up again.
-    pub(crate) fn advance_cached(&mut self, g: &Grid, flow: &Flow, mats: &MaterialState) {
-        self.move_with(g, flow, mats);
+    /// As [`Tracers::advance`], for the solver's own tracers: it observes the level-0
+    /// pressure and temperature the solver has just computed for the next cycle
+    /// (`MaterialState::p`, `t`), instead of looking the EOS up again.
+    pub(crate) fn advance_cached(&mut self, g: &Grid, flow: &Flow, mats: &MaterialState, time: f64) {
+        self.move_and_observe(g, flow, mats, time, cached_state);
     }
 
-    /// Observes the solver's current level-0 state from its cached EOS results.
-    pub(crate) fn observe_cached(&mut self, g: &Grid, mats: &MaterialState, time: f64) {
-        self.observe(g, mats, time, cached_state);
-    }
-
-    fn move_with(&mut self, g: &Grid, flow: &Flow, mats: &MaterialState) {
+    /// Each tracer in one pass: its move, then its own material's state in the cell
+    /// the move ended in (found on the way), its current volume and its peaks.
+    fn move_and_observe(&mut self, g: &Grid, flow: &Flow, mats: &MaterialState, time: f64, state: fn(&MaterialState, usize, usize) -> (f64, f64, f64)) {
         let motion = self.motion;
-        let chunks = (self.x.par_chunks_mut(CHUNK), self.y.par_chunks_mut(CHUNK), self.material.par_chunks(CHUNK));
-        chunks.into_par_iter().for_each(|(x, y, material)| {
-            for ((x, y), &m) in x.iter_mut().zip(y.iter_mut()).zip(material) {
-                (*x, *y) = match motion {
-                    Motion::Velocity => flow.by_velocity(g, *x, *y),
-                    Motion::Material => flow.by_material_flux(g, mats, m as usize, *x, *y),
-                };
-            }
-        });
-    }
-
-    /// Own-material state at each tracer's cell, current volume, and peaks.
-    fn observe(&mut self, g: &Grid, mats: &MaterialState, time: f64, state: fn(&MaterialState, usize, usize) -> (f64, f64, f64)) {
-        let (x, y, material, mass) = (&self.x, &self.y, &self.material, &self.mass);
+        let place = (self.x.par_chunks_mut(CHUNK), self.y.par_chunks_mut(CHUNK), self.material.par_chunks(CHUNK), self.mass.par_chunks(CHUNK));
         let current = (
             self.pressure.par_chunks_mut(CHUNK),
             self.temperature.par_chunks_mut(CHUNK),
@@ -187,22 +170,29 @@ impl Tracers {
             self.peak_temperature.par_chunks_mut(CHUNK),
             self.peak_temperature_time.par_chunks_mut(CHUNK),
         );
-        (current.into_par_iter(), peaks.into_par_iter()).into_par_iter().enumerate().for_each(|(chunk, ((p, t, phi, vol), (pp, ppt, pt, ptt)))| {
-            for q in 0..p.len() {
-                let n = chunk * CHUNK + q;
+        let chunks = (place.into_par_iter(), current.into_par_iter(), peaks.into_par_iter());
+        chunks.into_par_iter().for_each(|((x, y, material, mass), (p, t, phi, vol), (pp, ppt, pt, ptt))| {
+            for n in 0..x.len() {
                 let m = material[n] as usize;
-                let cell = cell_of(g, x[n], y[n]).filter(|&k| mats.vf0[m][k] > F_EPS);
-                let Some(k) = cell else {
-                    (p[q], t[q], phi[q]) = (f64::NAN, f64::NAN, f64::NAN);
+                let (nx, ny, cell) = match motion {
+                    Motion::Velocity => {
+                        let (nx, ny) = flow.by_velocity(g, x[n], y[n]);
+                        (nx, ny, motion::cell_ij(g, nx, ny))
+                    }
+                    Motion::Material => flow.by_material_flux_in_cell(g, mats, m, x[n], y[n]),
+                };
+                (x[n], y[n]) = (nx, ny);
+                let Some(k) = cell.map(|(i, j)| g.c(i, j)).filter(|&k| mats.vf0[m][k] > F_EPS) else {
+                    (p[n], t[n], phi[n]) = (f64::NAN, f64::NAN, f64::NAN);
                     continue;
                 };
-                (p[q], t[q], phi[q]) = state(mats, m, k);
-                vol[q] = mass[n] / mats.rho0[m][k];
-                if p[q] > pp[q] {
-                    (pp[q], ppt[q]) = (p[q], time);
+                (p[n], t[n], phi[n]) = state(mats, m, k);
+                vol[n] = mass[n] / mats.rho0[m][k];
+                if p[n] > pp[n] {
+                    (pp[n], ppt[n]) = (p[n], time);
                 }
-                if t[q] > pt[q] {
-                    (pt[q], ptt[q]) = (t[q], time);
+                if t[n] > pt[n] {
+                    (pt[n], ptt[n]) = (t[n], time);
                 }
             }
         });

@@ -88,7 +88,14 @@ impl Flow<'_> {
     /// cell where its path leaves it) nor stay in a cell its material has left (it
     /// is put just across the face through which most of its material went).
     pub fn by_material_flux(&self, g: &Grid, mats: &MaterialState, m: usize, x: f64, y: f64) -> (f64, f64) {
-        let Some((i, j)) = cell_ij(g, x, y) else { return (x, y) };
+        let (x, y, _) = self.by_material_flux_in_cell(g, mats, m, x, y);
+        (x, y)
+    }
+
+    /// [`Flow::by_material_flux`], with the interior cell (i, j) that holds the new
+    /// point (None outside the domain), which the guards have found on the way.
+    pub fn by_material_flux_in_cell(&self, g: &Grid, mats: &MaterialState, m: usize, x: f64, y: f64) -> (f64, f64, Option<(isize, isize)>) {
+        let Some((i, j)) = cell_ij(g, x, y) else { return (x, y, None) };
         let k = g.c(i, j);
         let (xi, eta) = ((x - g.x0) / g.dx - i as f64, (y - g.y0) / g.dy - j as f64);
         let s = g.stride();
@@ -120,10 +127,11 @@ impl Flow<'_> {
             if !has(k1) {
                 if let Some(p) = self.across_outflow_face(g, mats, m, i1, j1, (nx, ny)) {
                     (nx, ny) = p;
+                    cell = cell_ij(g, nx, ny);
                 }
             }
         }
-        (nx, ny)
+        (nx, ny, cell)
     }
 
     /// The point just across the face of cell (i, j) through which material `m` left
