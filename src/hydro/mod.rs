@@ -253,6 +253,40 @@ pub fn stage_list(params: &Params, mats: Option<&MaterialState>) -> Vec<Stage> {
 }
 
 /// The least positive density (kg/m³) of the interior cells; 0 if all are empty.
+/// Cells per block of the material-by-material loops.
+const BLOCK: usize = 64;
+
+/// Raises the sound speeds `c_cell` of a block of cells (from `start` in the row
+/// windows `(vf, rho, c)` of every material) to the longitudinal speed c_L² = c² +
+/// 4G/(3ρ), G from each material's Poisson ratio in `params` (none: no strength);
+/// with several materials the Voigt mean Σ f(ρc² + 4G/3) / Σ fρ. Material by
+/// material, summing in material order (absent ones add 0.0), so the loops vectorise.
+fn longitudinal_speed(params: &[Option<crate::strength::StrengthParams>], (vf, rho, c): (&[&[f64]], &[&[f64]], &[&[f64]]), start: usize, c_cell: &mut [f64]) {
+    let len = c_cell.len();
+    let (mut modulus, mut mass, mut present, mut single) = ([0.0; BLOCK], [0.0; BLOCK], [0u8; BLOCK], [0.0; BLOCK]);
+    for (n, p) in params.iter().enumerate() {
+        let poisson = p.as_ref().map(|p| p.poisson);
+        let (f, rho, c) = (&vf[n][start..][..len], &rho[n][start..][..len], &c[n][start..][..len]);
+        for i in 0..len {
+            let on = !(f[i] <= materials::F_EPS || rho[i] <= 0.0);
+            let cm = c[i];
+            let shear = poisson.map_or(0.0, |nu| crate::strength::shear_modulus(rho[i] * cm * cm, nu));
+            modulus[i] += if on { f[i] * (rho[i] * cm * cm + 4.0 * shear / 3.0) } else { 0.0 };
+            mass[i] += if on { f[i] * rho[i] } else { 0.0 };
+            present[i] += u8::from(on);
+            single[i] = if on { (cm * cm + 4.0 * shear / (3.0 * rho[i])).sqrt() } else { single[i] };
+        }
+    }
+    for i in 0..len {
+        let longitudinal = match present[i] {
+            0 => 0.0,
+            1 => single[i],
+            _ => (modulus[i] / mass[i]).sqrt(),
+        };
+        c_cell[i] = c_cell[i].max(longitudinal);
+    }
+}
+
 fn least_density(g: &Grid, rho: &[f64]) -> f64 {
     let mut least = f64::INFINITY;
     for j in 0..g.ny as isize {
@@ -420,26 +454,9 @@ impl Solver {
             let params = &m.stress.as_ref().expect("strength").params;
             kernel::par_rows(g, [&mut self.state.soundspeed], (0, g.nx as isize - 1), (0, g.ny as isize - 1), |r, [c_cell]| {
                 let (vf, rho, c) = (r.at_each(&m.vf0, 0), r.at_each(&m.rho0, 0), r.at_each(&m.c, 0));
-                for i in 0..r.n {
-                    let (mut modulus, mut mass, mut present, mut single) = (0.0, 0.0, 0, 0.0);
-                    for (n, p) in params.iter().enumerate() {
-                        let (f, rho) = (vf[n][i], rho[n][i]);
-                        if f <= materials::F_EPS || rho <= 0.0 {
-                            continue;
-                        }
-                        let cm = c[n][i];
-                        let shear = p.as_ref().map_or(0.0, |p| crate::strength::shear_modulus(rho * cm * cm, p.poisson));
-                        modulus += f * (rho * cm * cm + 4.0 * shear / 3.0);
-                        mass += f * rho;
-                        present += 1;
-                        single = (cm * cm + 4.0 * shear / (3.0 * rho)).sqrt();
-                    }
-                    let longitudinal = match present {
-                        0 => 0.0,
-                        1 => single,
-                        _ => (modulus / mass).sqrt(),
-                    };
-                    c_cell[i] = c_cell[i].max(longitudinal);
+                for start in (0..r.n).step_by(BLOCK) {
+                    let len = BLOCK.min(r.n - start);
+                    longitudinal_speed(params, (&vf, &rho, &c), start, &mut c_cell[start..][..len]);
                 }
             });
         }
@@ -454,10 +471,18 @@ impl Solver {
                 let nm = m.count();
                 kernel::par_rows(g, [&mut s.viscosity], (0, g.nx as isize - 1), (0, g.ny as isize - 1), |r, [q]| {
                     let vf = r.at_each(&m.vf0, 0);
-                    for i in 0..r.n {
-                        let fsum = vf[..nm].iter().fold(-0.0, |a, f| a + f[i]);
-                        if (1.0 - fsum).max(0.0) > 1e-9 {
-                            q[i] = 0.0;
+                    for start in (0..r.n).step_by(BLOCK) {
+                        let len = BLOCK.min(r.n - start);
+                        let mut fsum = [-0.0; BLOCK];
+                        for f in &vf[..nm] {
+                            let f = &f[start..][..len];
+                            for i in 0..len {
+                                fsum[i] += f[i];
+                            }
+                        }
+                        let q = &mut q[start..][..len];
+                        for i in 0..len {
+                            q[i] = if (1.0 - fsum[i]).max(0.0) > 1e-9 { 0.0 } else { q[i] };
                         }
                     }
                 });
