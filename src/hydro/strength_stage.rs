@@ -8,7 +8,7 @@
 //! power s:ε̇ of the step goes to heat in `pdv_correct` (all of it, as in iSALE), and
 //! the nodal forces take −(P + q) I + s.
 
-use super::kernel::{par_fill_n, par_rows};
+use super::kernel::{at4, par_rows};
 use super::materials::{F_EPS, MaterialState};
 use crate::grid::Grid;
 use crate::strength::{self, Deviator, ReturnResult, SofteningFloor, StrengthParams};
@@ -61,48 +61,53 @@ impl StressState {
         let [t0, t1, t2, t3, t4, t5] = &mut self.tmp;
         let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
         let floors: Vec<Option<SofteningFloor>> = params.iter().map(|p| p.as_ref().map(SofteningFloor::new)).collect();
-        let strong = |k: usize| {
-            params.iter().zip(&floors).enumerate().filter_map(move |(m, (p, floor))| {
-                let (p, floor) = (p.as_ref()?, floor.as_ref()?);
-                let f = mats.vf0[m][k];
-                if f <= F_EPS { None } else { Some((m, f, p, floor)) }
-            })
-        };
-        par_fill_n(g, [&mut *t0, &mut *t1, &mut *t2, &mut *t3, &mut *t4, &mut *t5], all.0, all.1, |k, _, _| {
-            let corners = |a: &[f64]| [a[k], a[k + 1], a[k + s], a[k + s + 1]];
-            let [dudx, dvdy, dudy, dvdx] = velocity_gradient(g, corners(u), corners(v));
-            let rate = [dudx, dvdy, 0.5 * (dudy + dvdx)];
-            let spin = 0.5 * (dudy - dvdx);
-            // Volume-fraction averages over the materials with strength; the yield
-            // strength first only as a lower bound from the cold strength and the
-            // temperature (`SofteningFloor`).
-            let (mut g_cell, mut y_floor, mut best) = (0.0, 0.0, (0.0, usize::MAX));
-            for (m, f, p, floor) in strong(k) {
-                let rho = mats.rho0[m][k];
-                let bulk = rho * mats.c[m][k] * mats.c[m][k];
-                g_cell += f * strength::shear_modulus(bulk, p.poisson);
-                // From the level-0 EOS of this cycle (`MaterialState::eos`), at ρ_s = αρ.
-                y_floor += f * strength::cold_yield(mats.p[m][k], dmg[k], p) * floor.at(mats.t[m][k]);
-                if f > best.0 {
-                    best = (f, m);
+        par_rows(g, [&mut *t0, &mut *t1, &mut *t2, &mut *t3, &mut *t4, &mut *t5], all.0, all.1, |r, [o_xx, o_yy, o_xy, o_zz, o_dmg, o_pl]| {
+            let (uc, vc) = (r.cell_corners(u, s as isize), r.cell_corners(v, s as isize));
+            let (vf, rho, c, pm, tm) = (r.at_each(&mats.vf0, 0), r.at_each(&mats.rho0, 0), r.at_each(&mats.c, 0), r.at_each(&mats.p, 0), r.at_each(&mats.t, 0));
+            let (sxx, syy, sxy, szz, dmg, pl) = (r.at(sxx, 0), r.at(syy, 0), r.at(sxy, 0), r.at(szz, 0), r.at(dmg, 0), r.at(pl, 0));
+            for i in 0..r.n {
+                // The materials with strength present in the cell.
+                let strong = || {
+                    params.iter().zip(&floors).enumerate().filter_map(move |(m, (p, floor))| {
+                        let (p, floor) = (p.as_ref()?, floor.as_ref()?);
+                        let f = vf[m][i];
+                        if f <= F_EPS { None } else { Some((m, f, p, floor)) }
+                    })
+                };
+                let [dudx, dvdy, dudy, dvdx] = velocity_gradient(g, at4(&uc, i), at4(&vc, i));
+                let rate = [dudx, dvdy, 0.5 * (dudy + dvdx)];
+                let spin = 0.5 * (dudy - dvdx);
+                // Volume-fraction averages over the materials with strength; the yield
+                // strength first only as a lower bound from the cold strength and the
+                // temperature (`SofteningFloor`).
+                let (mut g_cell, mut y_floor, mut best) = (0.0, 0.0, (0.0, usize::MAX));
+                for (m, f, p, floor) in strong() {
+                    let bulk = rho[m][i] * c[m][i] * c[m][i];
+                    g_cell += f * strength::shear_modulus(bulk, p.poisson);
+                    // From the level-0 EOS of this cycle (`MaterialState::eos`), at ρ_s = αρ.
+                    y_floor += f * strength::cold_yield(pm[m][i], dmg[i], p) * floor.at(tm[m][i]);
+                    if f > best.0 {
+                        best = (f, m);
+                    }
                 }
+                if best.1 == usize::MAX {
+                    (o_xx[i], o_yy[i], o_xy[i], o_zz[i], o_dmg[i], o_pl[i]) = (0.0, 0.0, 0.0, 0.0, dmg[i], pl[i]);
+                    continue;
+                }
+                let s0 = Deviator { xx: sxx[i], yy: syy[i], xy: sxy[i], zz: szz[i] };
+                let trial = strength::trial_stress(s0, rate, spin, g_cell, dt);
+                // Inside the floor the return keeps the trial stress whatever Y is.
+                let ret = if trial.j2() <= y_floor * y_floor {
+                    ReturnResult::elastic(trial)
+                } else {
+                    let y_cell = strong().fold(0.0, |y, (m, f, p, _)| y + f * strength::yield_strength(pm[m][i], dmg[i], tm[m][i], p));
+                    strength::radial_return(trial, y_cell, g_cell)
+                };
+                let p_cell = pm[best.1][i];
+                let d_new = (dmg[i] + strength::damage_increment(ret.plastic_strain, p_cell, params[best.1].as_ref().expect("strong"))).clamp(0.0, 1.0);
+                let st = ret.stress;
+                (o_xx[i], o_yy[i], o_xy[i], o_zz[i], o_dmg[i], o_pl[i]) = (st.xx, st.yy, st.xy, st.zz, d_new, pl[i] + ret.plastic_strain);
             }
-            if best.1 == usize::MAX {
-                return [0.0, 0.0, 0.0, 0.0, dmg[k], pl[k]];
-            }
-            let s0 = Deviator { xx: sxx[k], yy: syy[k], xy: sxy[k], zz: szz[k] };
-            let trial = strength::trial_stress(s0, rate, spin, g_cell, dt);
-            // Inside the floor the return keeps the trial stress whatever Y is.
-            let ret = if trial.j2() <= y_floor * y_floor {
-                ReturnResult::elastic(trial)
-            } else {
-                let y_cell = strong(k).fold(0.0, |y, (m, f, p, _)| y + f * strength::yield_strength(mats.p[m][k], dmg[k], mats.t[m][k], p));
-                strength::radial_return(trial, y_cell, g_cell)
-            };
-            let p_cell = mats.p[best.1][k];
-            let d_new = (dmg[k] + strength::damage_increment(ret.plastic_strain, p_cell, params[best.1].as_ref().expect("strong"))).clamp(0.0, 1.0);
-            let st = ret.stress;
-            [st.xx, st.yy, st.xy, st.zz, d_new, pl[k] + ret.plastic_strain]
         });
         std::mem::swap(&mut self.sxx, t0);
         std::mem::swap(&mut self.syy, t1);
