@@ -8,7 +8,7 @@
 
 use super::advec_cell::{extents, spans, sweep_volumes, upwind_cells};
 use super::interface::{HalfPlane, youngs_normal};
-use super::kernel::{MAX_PHASES, par_fill, par_rows, superbee_slope};
+use super::kernel::{MAX_PHASES, par_rows, superbee_slope};
 use super::materials::{F_EPS, MaterialState};
 use super::{Direction, Workspace};
 use crate::grid::{GHOST, Grid};
@@ -172,6 +172,7 @@ fn face_shares(mats: &MaterialState, dir: Direction, k: usize, w: f64, high: boo
 pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut MaterialState, ws: &mut Workspace, rho_cell: &mut [f64], e_cell: &mut [f64]) {
     let d = dir.offset(g);
     let (na, nc) = extents(g, dir);
+    let nm = mats.count();
     sweep_volumes(g, dir, first, ws);
     if mats.plic {
         reconstruct(g, mats);
@@ -184,7 +185,7 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
     let (fr, jr) = spans(dir, (-1, na + 1), (-1, nc));
 
     let di = dir as usize;
-    for m in 0..mats.count() {
+    for m in 0..nm {
         let mut vflux = std::mem::take(&mut mats.vflux[di][m]);
         let mut mflux = std::mem::take(&mut mats.mflux[m]);
         let mut eflux = std::mem::take(&mut mats.eflux[m]);
@@ -234,7 +235,6 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
     }
     {
         let mf = &mats.mflux;
-        let nm = mats.count();
         par_rows(g, [&mut ws.mass_flux], fr, jr, |r, [out]| {
             let mf = r.at_each(mf, 0);
             for c in 0..r.n {
@@ -246,21 +246,27 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
     // Per-material update of volume, mass and energy on interior cells.
     let post = &ws.post_vol;
     let (ir, jr2) = spans(dir, (0, na - 1), (0, nc - 1));
-    for m in 0..mats.count() {
+    for m in 0..nm {
         let porous = mats.porosity[m].is_some();
         if porous {
             // W of every cell the update reads (its own and the donors one cell
             // along), once: three `exp` per cell otherwise.
             let (rho, ev) = (&mats.rho1[m], &mats.epsv1[m]);
             let (wr, wj) = spans(dir, (-1, na), (0, nc - 1));
-            par_fill(g, &mut ws.cell_a, wr, wj, |k, _, _| rho[k] * ev[k].exp());
+            par_rows(g, [&mut ws.cell_a], wr, wj, |r, [w]| {
+                let (rho, ev) = (r.at(rho, 0), r.at(ev, 0));
+                for c in 0..r.n {
+                    w[c] = rho[c] * ev[c].exp();
+                }
+            });
         }
         let [t0, t1, t2, t3, t4] = &mut mats.tmp;
         let (vf, rho, e) = (&mats.vf1[m][..], &mats.rho1[m][..], &mats.e1[m][..]);
         let (fv, fm, fe) = (&mats.vflux[di][m][..], &mats.mflux[m][..], &mats.eflux[m][..]);
         let (a, ev, w) = (&mats.alpha1[m][..], &mats.epsv1[m][..], &ws.cell_a[..]);
-        let outs = [&mut t0[..], &mut t1[..], &mut t2[..], &mut t3[..], &mut t4[..]];
-        par_rows(g, outs, ir, jr2, |r, [vf_new, rho_new, e_new, a_new, ev_new]| {
+        let outs = [&mut t0[..], &mut t1[..], &mut t2[..], &mut t3[..], &mut t4[..], &mut *rho_cell, &mut *e_cell];
+        let (first_m, last_m) = (m == 0, m + 1 == nm);
+        par_rows(g, outs, ir, jr2, |r, [vf_new, rho_new, e_new, a_new, ev_new, mass_cell, e_cell]| {
             let (vf, rho, e, pre, post) = (r.at(vf, 0), r.at(rho, 0), r.at(e, 0), r.at(pre, 0), r.at(post, 0));
             let (fv_in, fv_out, fm_in, fm_out, fe_in, fe_out) = (r.at(fv, 0), r.at(fv, d), r.at(fm, 0), r.at(fm, d), r.at(fe, 0), r.at(fe, d));
             for c in 0..r.n {
@@ -273,6 +279,18 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
                 // kept (they are inert: the EOS skips fractions below F_EPS), so
                 // volume and mass are conserved to round-off.
                 (vf_new[c], rho_new[c], e_new[c]) = if v <= 0.0 || mass <= 0.0 { (0.0, rho[c], e[c]) } else { (v / post[c], mass / v, en / mass) };
+            }
+            // The cell means over the materials, summed in material order as they
+            // are updated (as `MaterialState::means_level1` does after the sweep):
+            // the mass and energy first, the specific energy after the last one.
+            for c in 0..r.n {
+                let mass = vf_new[c] * rho_new[c];
+                (mass_cell[c], e_cell[c]) = if first_m { (0.0 + mass, 0.0 + mass * e_new[c]) } else { (mass_cell[c] + mass, e_cell[c] + mass * e_new[c]) };
+            }
+            if last_m {
+                for c in 0..r.n {
+                    e_cell[c] = if mass_cell[c] > 0.0 { e_cell[c] / mass_cell[c] } else { 0.0 };
+                }
             }
             if !porous {
                 return;
@@ -309,5 +327,4 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
             std::mem::swap(&mut mats.epsv1[m], t4);
         }
     }
-    mats.means_level1(g, rho_cell, e_cell);
 }
