@@ -8,11 +8,10 @@
 
 use super::advec_cell::{extents, spans, sweep_volumes, upwind_cells};
 use super::interface::{HalfPlane, youngs_normal};
-use super::kernel::{MAX_PHASES, par_rows, superbee_slope};
+use super::kernel::{MAX_PHASES, par_row_chunks, par_rows, superbee_slope};
 use super::materials::{F_EPS, MaterialState};
 use super::{Direction, Workspace};
 use crate::grid::{GHOST, Grid};
-use rayon::prelude::*;
 
 /// A cell counts as pure in a material above this fraction.
 const PURE: f64 = 1.0 - 1e-9;
@@ -31,7 +30,7 @@ fn reconstruct(g: &Grid, mats: &mut MaterialState) {
     let vf = &mats.vf1;
     let phases = vf.len() + 1;
     let aspect = g.dy / g.dx;
-    mats.mixed.par_chunks_mut(s).enumerate().for_each(|(r, row)| {
+    par_row_chunks(&mut mats.mixed, s, &|r, row| {
         let j = Grid::row_of(r);
         if j < jr.0 || j > jr.1 {
             return;
@@ -62,7 +61,7 @@ fn reconstruct(g: &Grid, mats: &mut MaterialState) {
     });
     let mixed = &mats.mixed;
     for (n, planes) in mats.planes.iter_mut().enumerate() {
-        planes.par_chunks_mut(s).enumerate().for_each(|(r, row)| {
+        par_row_chunks(planes, s, &|r, row| {
             let j = Grid::row_of(r);
             if j < jr.0 || j > jr.1 {
                 return;

@@ -94,7 +94,7 @@ pub fn par_rows<const N: usize>(g: &Grid, outs: [&mut [f64]; N], ir: Span, jr: S
     assert!(outs.iter().all(|o| o.len() >= end), "kernel output shorter than the padded grid");
     let ptrs = RowPtrs(outs.map(|o| o.as_mut_ptr()));
     let ptrs = &ptrs;
-    (jr.0..=jr.1).into_par_iter().for_each(|j| {
+    for_each_row(jr, &|j| {
         let start = g.idx(ir.0, j);
         // SAFETY: the outputs are exclusive borrows held for the whole call and
         // distinct from each other (the borrow checker sees N separate `&mut`).
@@ -104,6 +104,49 @@ pub fn par_rows<const N: usize>(g: &Grid, outs: [&mut [f64]; N], ir: Span, jr: S
         let windows = ptrs.0.map(|p| unsafe { std::slice::from_raw_parts_mut(p.add(start), n) });
         f(Row { start, n, j, i0: ir.0 }, windows)
     });
+}
+
+/// Parts per thread that [`for_each_row`] cuts a range of rows into: two, so that a
+/// worker that started late (the cores are shared) leaves a whole part to the other.
+const PARTS_PER_THREAD: usize = 8;
+
+/// Runs `f(j)` for every row `j` of `jr` on the current rayon pool: the rows are cut
+/// into [`PARTS_PER_THREAD`] × threads contiguous parts handed out by a tree of
+/// `rayon::join`s. Rayon's parallel range splits adaptively into many more tasks;
+/// for the cycle's short loops (a few thousand cells) that cost about 4 µs per loop
+/// on 2 threads, against under 1 µs for one join per part.
+pub fn for_each_row(jr: Span, f: &(impl Fn(isize) + Sync)) {
+    split_rows(jr.0, jr.1, PARTS_PER_THREAD * rayon::current_num_threads(), f);
+}
+
+fn split_rows(j0: isize, j1: isize, parts: usize, f: &(impl Fn(isize) + Sync)) {
+    if parts <= 1 || j1 <= j0 {
+        (j0..=j1).for_each(f);
+        return;
+    }
+    let left = parts / 2;
+    let mid = j0 + (j1 - j0 + 1) * left as isize / parts as isize;
+    rayon::join(|| split_rows(j0, mid - 1, left, f), || split_rows(mid, j1, parts - left, f));
+}
+
+/// Runs `f(r, row)` for every row `row` (length `stride`, padded row index `r`) of
+/// `rows`, in parallel as [`for_each_row`] does; for arrays of other types than f64.
+pub fn par_row_chunks<T: Send>(rows: &mut [T], stride: usize, f: &(impl Fn(usize, &mut [T]) + Sync)) {
+    split_chunks(rows, 0, stride, PARTS_PER_THREAD * rayon::current_num_threads(), f);
+}
+
+fn split_chunks<T: Send>(rows: &mut [T], first: usize, stride: usize, parts: usize, f: &(impl Fn(usize, &mut [T]) + Sync)) {
+    let n = rows.len() / stride;
+    if parts <= 1 || n <= 1 {
+        for (r, row) in rows.chunks_mut(stride).enumerate() {
+            f(first + r, row);
+        }
+        return;
+    }
+    let left = parts / 2;
+    let mid = n * left / parts;
+    let (a, b) = rows.split_at_mut(mid * stride);
+    rayon::join(|| split_chunks(a, first, stride, left, f), || split_chunks(b, first + mid, stride, parts - left, f));
 }
 
 /// Runs `op` on the current rayon pool while its other workers poll for work
@@ -317,6 +360,26 @@ pub fn superbee_slope(up: f64, donor: f64, down: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every row is visited exactly once, whatever the thread count and however the
+    /// range divides into parts (empty, one row, fewer rows than parts, uneven).
+    #[test]
+    fn rows_are_split_into_parts_covering_each_row_once() {
+        use std::sync::atomic::AtomicU32;
+        for threads in [1, 2, 3] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+            for (j0, j1) in [(0, -1), (5, 5), (-2, 3), (0, 63), (-2, 960)] {
+                let n = (j1 - j0 + 1).max(0) as usize;
+                let seen: Vec<AtomicU32> = (0..n).map(|_| AtomicU32::new(0)).collect();
+                pool.install(|| for_each_row((j0, j1), &|j| _ = seen[(j - j0) as usize].fetch_add(1, Ordering::Relaxed)));
+                assert!(seen.iter().all(|c| c.load(Ordering::Relaxed) == 1), "{threads} threads, rows {j0}..={j1}");
+                let stride = 7;
+                let mut rows = vec![0usize; n * stride];
+                pool.install(|| par_row_chunks(&mut rows, stride, &|r, row| row.iter_mut().for_each(|x| *x += r + 1)));
+                assert!(rows.chunks(stride).enumerate().all(|(r, row)| row.iter().all(|&x| x == r + 1)), "{threads} threads, {n} chunks");
+            }
+        }
+    }
 
     /// Parallel loops inside `with_active_workers` give the serial result on 1 and
     /// 2 threads, with pollers restarted every iteration and nested joins inside the
