@@ -82,7 +82,7 @@ struct RowPtrs<const N: usize>([*mut f64; N]);
 unsafe impl<const N: usize> Sync for RowPtrs<N> {}
 
 /// Runs `f(row, windows)` for every row of `ir × jr` in parallel, with each
-/// output's window of that row. Rows go to rayon; every value is written by
+/// output's window of that row. Rows go to rayon in parts ([`for_each_row`]); every value is written by
 /// exactly one task, so results do not depend on the thread count.
 pub fn par_rows<const N: usize>(g: &Grid, outs: [&mut [f64]; N], ir: Span, jr: Span, f: impl Fn(Row, [&mut [f64]; N]) + Sync) {
     if ir.1 < ir.0 || jr.1 < jr.0 {

@@ -99,20 +99,9 @@ impl Flow<'_> {
         let k = g.c(i, j);
         let (xi, eta) = ((x - g.x0) / g.dx - i as f64, (y - g.y0) / g.dy - j as f64);
         let s = g.stride();
-        let face_velocity = |total: &[f64], own: &[f64], lo: usize, hi: usize, frac: f64, width: f64| -> f64 {
-            let crosses = |f: usize| own[f] != 0.0 && total[f] != 0.0;
-            let (l, r) = (crosses(lo), crosses(hi));
-            let flux = match (l, r) {
-                (true, true) => (1.0 - frac) * total[lo] + frac * total[hi],
-                (true, false) => total[lo],
-                (false, true) => total[hi],
-                (false, false) => 0.0,
-            };
-            flux / (width * self.dt)
-        };
         let (own_x, own_y) = self.own_flux(m);
-        let vx = face_velocity(self.flux_x, own_x, k, k + 1, xi, g.dy);
-        let vy = face_velocity(self.flux_y, own_y, k, k + s, eta, g.dx);
+        let vx = face_velocity([self.flux_x[k], self.flux_x[k + 1]], [own_x[k], own_x[k + 1]], xi, g.dy * self.dt);
+        let vy = face_velocity([self.flux_y[k], self.flux_y[k + s]], [own_y[k], own_y[k + s]], eta, g.dx * self.dt);
         let (mut nx, mut ny) = self.wrap(g, x + vx * self.dt, y + vy * self.dt);
         let has = |k: usize| mats.vf0[m][k] > F_EPS;
         // Guard 1: no entering a cell without the material.
@@ -158,6 +147,22 @@ impl Flow<'_> {
                 _ => (x, yl + (1.0 + NUDGE) * g.dy),
             })
     }
+}
+
+/// Velocity along one axis from the total and own-material fluxes through a cell's
+/// low and high faces (`total`, `own`), at fractional position `frac` between them,
+/// over `width_dt` = face width × Δt: interpolated between the faces the material
+/// crosses, from the one face if it crosses one.
+#[inline(always)]
+fn face_velocity(total: [f64; 2], own: [f64; 2], frac: f64, width_dt: f64) -> f64 {
+    let crosses = |f: usize| own[f] != 0.0 && total[f] != 0.0;
+    let flux = match (crosses(0), crosses(1)) {
+        (true, true) => (1.0 - frac) * total[0] + frac * total[1],
+        (true, false) => total[0],
+        (false, true) => total[1],
+        (false, false) => 0.0,
+    };
+    flux / width_dt
 }
 
 /// Interior cell (i, j) holding (x, y), None outside the domain.
