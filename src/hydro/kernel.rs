@@ -273,18 +273,6 @@ pub fn par_fill2(g: &Grid, a: &mut [f64], b: &mut [f64], ir: Span, jr: Span, f: 
     });
 }
 
-/// `outs[n][idx] = f(idx, i, j)[n]` over `ir × jr`, for N arrays at once.
-pub fn par_fill_n<const N: usize>(g: &Grid, outs: [&mut [f64]; N], ir: Span, jr: Span, f: impl Fn(usize, isize, isize) -> [f64; N] + Sync + Send) {
-    par_rows(g, outs, ir, jr, |r, mut o| {
-        for c in 0..r.n {
-            let v = f(r.start + c, r.i0 + c as isize, r.j);
-            for (w, x) in o.iter_mut().zip(v) {
-                w[c] = x;
-            }
-        }
-    });
-}
-
 /// `out[idx] = f(idx, out[idx])` over `ir × jr` (in-place update).
 pub fn par_update(g: &Grid, out: &mut [f64], ir: Span, jr: Span, f: impl Fn(usize, f64) -> f64 + Sync) {
     par_rows(g, [out], ir, jr, |r, [o]| {
