@@ -276,13 +276,7 @@ impl MaterialState {
                 let heat = work.map(|w| (r.at(w, 0), r.at(rho_cell, 0)));
                 for start in (0..r.n).step_by(BLOCK) {
                     let len = BLOCK.min(r.n - start);
-                    let (mut fsum, mut heat_of) = ([-0.0; BLOCK], [0.0; BLOCK]);
-                    for f in &fr[..nm] {
-                        let f = &f[start..][..len];
-                        for i in 0..len {
-                            fsum[i] += f[i];
-                        }
-                    }
+                    let (fsum, mut heat_of) = (fraction_sum(&fr[..nm], start, len), [0.0; BLOCK]);
                     if let Some((w, rho_cell)) = heat {
                         let (w, rho_cell) = (&w[start..][..len], &rho_cell[start..][..len]);
                         for i in 0..len {
@@ -547,7 +541,21 @@ fn partial_pressure(vf: &[&[f64]], rho: &[&[f64]], p: &[&[f64]], c: &[&[f64]], s
 }
 
 /// Cells per block of the material-by-material loops.
-const BLOCK: usize = 64;
+pub(crate) const BLOCK: usize = 64;
+
+/// Σ_m f_m over the block of `len` cells from `start` of the row windows `vf` of
+/// every material, summed in material order from −0.0 (as `Iterator::sum` does).
+#[inline(always)]
+pub(crate) fn fraction_sum(vf: &[&[f64]], start: usize, len: usize) -> [f64; BLOCK] {
+    let mut fsum = [-0.0; BLOCK];
+    for f in vf {
+        let f = &f[start..][..len];
+        for i in 0..len {
+            fsum[i] += f[i];
+        }
+    }
+    fsum
+}
 
 /// The growth in volume (m² per m) that brings a material of volume `vm`, pressure
 /// `p`, density `rho` and sound speed `c` to zero pressure, to first order

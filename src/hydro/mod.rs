@@ -252,10 +252,6 @@ pub fn stage_list(params: &Params, mats: Option<&MaterialState>) -> Vec<Stage> {
     stages
 }
 
-/// The least positive density (kg/m³) of the interior cells; 0 if all are empty.
-/// Cells per block of the material-by-material loops.
-const BLOCK: usize = 64;
-
 /// Raises the sound speeds `c_cell` of a block of cells (from `start` in the row
 /// windows `(vf, rho, c)` of every material) to the longitudinal speed c_L² = c² +
 /// 4G/(3ρ), G from each material's Poisson ratio in `params` (none: no strength);
@@ -263,7 +259,7 @@ const BLOCK: usize = 64;
 /// material, summing in material order (absent ones add 0.0), so the loops vectorise.
 fn longitudinal_speed(params: &[Option<crate::strength::StrengthParams>], (vf, rho, c): (&[&[f64]], &[&[f64]], &[&[f64]]), start: usize, c_cell: &mut [f64]) {
     let len = c_cell.len();
-    let (mut modulus, mut mass, mut present, mut single) = ([0.0; BLOCK], [0.0; BLOCK], [0u8; BLOCK], [0.0; BLOCK]);
+    let (mut modulus, mut mass, mut present, mut single) = ([0.0; materials::BLOCK], [0.0; materials::BLOCK], [0u8; materials::BLOCK], [0.0; materials::BLOCK]);
     for (n, p) in params.iter().enumerate() {
         let poisson = p.as_ref().map(|p| p.poisson);
         let (f, rho, c) = (&vf[n][start..][..len], &rho[n][start..][..len], &c[n][start..][..len]);
@@ -287,6 +283,7 @@ fn longitudinal_speed(params: &[Option<crate::strength::StrengthParams>], (vf, r
     }
 }
 
+/// The least positive density (kg/m³) of the interior cells; 0 if all are empty.
 fn least_density(g: &Grid, rho: &[f64]) -> f64 {
     let mut least = f64::INFINITY;
     for j in 0..g.ny as isize {
@@ -454,8 +451,8 @@ impl Solver {
             let params = &m.stress.as_ref().expect("strength").params;
             kernel::par_rows(g, [&mut self.state.soundspeed], (0, g.nx as isize - 1), (0, g.ny as isize - 1), |r, [c_cell]| {
                 let (vf, rho, c) = (r.at_each(&m.vf0, 0), r.at_each(&m.rho0, 0), r.at_each(&m.c, 0));
-                for start in (0..r.n).step_by(BLOCK) {
-                    let len = BLOCK.min(r.n - start);
+                for start in (0..r.n).step_by(materials::BLOCK) {
+                    let len = materials::BLOCK.min(r.n - start);
                     longitudinal_speed(params, (&vf, &rho, &c), start, &mut c_cell[start..][..len]);
                 }
             });
@@ -471,15 +468,9 @@ impl Solver {
                 let nm = m.count();
                 kernel::par_rows(g, [&mut s.viscosity], (0, g.nx as isize - 1), (0, g.ny as isize - 1), |r, [q]| {
                     let vf = r.at_each(&m.vf0, 0);
-                    for start in (0..r.n).step_by(BLOCK) {
-                        let len = BLOCK.min(r.n - start);
-                        let mut fsum = [-0.0; BLOCK];
-                        for f in &vf[..nm] {
-                            let f = &f[start..][..len];
-                            for i in 0..len {
-                                fsum[i] += f[i];
-                            }
-                        }
+                    for start in (0..r.n).step_by(materials::BLOCK) {
+                        let len = materials::BLOCK.min(r.n - start);
+                        let fsum = materials::fraction_sum(&vf[..nm], start, len);
                         let q = &mut q[start..][..len];
                         for i in 0..len {
                             q[i] = if (1.0 - fsum[i]).max(0.0) > 1e-9 { 0.0 } else { q[i] };
