@@ -9,7 +9,7 @@
 use super::advec_cell::{extents, spans, sweep_volumes, upwind_cells};
 use super::interface::{HalfPlane, youngs_normal};
 use super::kernel::{MAX_PHASES, par_row_chunks, par_rows, superbee_slope};
-use super::materials::{F_EPS, MaterialState};
+use super::materials::{BLOCK, F_EPS, MaterialState};
 use super::{Direction, Workspace};
 use crate::grid::{GHOST, Grid};
 
@@ -42,7 +42,6 @@ fn reconstruct(g: &Grid, mats: &mut MaterialState) {
         }
         let w = &w[..phases - 1];
         // In blocks, material by material, so that the counting loops vectorise.
-        const BLOCK: usize = 64;
         let (first, last) = ((ir.0 + gi) as usize, (ir.1 + gi) as usize);
         for start in (first..=last).step_by(BLOCK) {
             let len = BLOCK.min(last + 1 - start);
@@ -191,7 +190,7 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
         {
             let mats_ref = &*mats;
             let (vf, rho, e) = (&mats_ref.vf1[m][..], &mats_ref.rho1[m][..], &mats_ref.e1[m][..]);
-            let (vf_all, nm) = (&mats_ref.vf1, mats_ref.count());
+            let vf_all = &mats_ref.vf1;
             par_rows(g, [&mut vflux, &mut mflux, &mut eflux], fr, jr, |r, [vm_out, mass_out, en_out]| {
                 let flux = r.at(along_flux, 0);
                 let (pre_m1, pre_0) = (r.at(pre, -d), r.at(pre, 0));
