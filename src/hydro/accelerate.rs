@@ -3,7 +3,7 @@
 //! outwards with (Δy/2, Δx/2)·P; a node gathers the forces of its four cells, so
 //! the loop is race-free. The nodal mass is a quarter of each cell's mass.
 
-use super::kernel::par_rows;
+use super::kernel::{par_rows, pick};
 use crate::grid::Grid;
 
 /// u¹ = u⁰ + Δt F / M on nodes `0..=nx × 0..=ny`; `kh` adds anti-hourglass forces.
@@ -28,7 +28,9 @@ pub fn accelerate(g: &Grid, dt: f64, rho0: &[f64], p: &[f64], q: &[f64], kh: Opt
                 fx += (kx[nw][c] + kx[se][c]) - (kx[ne][c] + kx[sw][c]);
                 fy += (ky[nw][c] + ky[se][c]) - (ky[ne][c] + ky[sw][c]);
             }
-            (u_new[c], v_new[c]) = if m > 0.0 { (u_old[c] + dt * fx / m, v_old[c] + dt * fy / m) } else { (0.0, 0.0) };
+            // Selects, not a branch: the loop then vectorises.
+            let moving = m > 0.0;
+            (u_new[c], v_new[c]) = (pick(moving, u_old[c] + dt * fx / m, 0.0), pick(moving, v_old[c] + dt * fy / m, 0.0));
         }
     });
 }
@@ -73,7 +75,9 @@ pub fn accelerate_deviatoric(
                 fx += (kx[nw][c] + kx[se][c]) - (kx[ne][c] + kx[sw][c]);
                 fy += (ky[nw][c] + ky[se][c]) - (ky[ne][c] + ky[sw][c]);
             }
-            (u_new[c], v_new[c]) = if m > 0.0 { (u_old[c] + dt * fx / m, v_old[c] + dt * fy / m) } else { (0.0, 0.0) };
+            // Selects, not a branch: the loop then vectorises.
+            let moving = m > 0.0;
+            (u_new[c], v_new[c]) = (pick(moving, u_old[c] + dt * fx / m, 0.0), pick(moving, v_old[c] + dt * fy / m, 0.0));
         }
     });
 }

@@ -11,7 +11,7 @@
 //! DeBar 1974; Benson 1992 §4.5), so total energy is conserved by the remap too.
 
 use super::advec_cell::{extents, spans};
-use super::kernel::{Row, at4, mc_slope, par_rows};
+use super::kernel::{Row, at4, mc_slope, par_rows, pick};
 use super::{Direction, Workspace};
 use crate::grid::Grid;
 
@@ -98,12 +98,13 @@ pub fn advec_mom(
             let m_pre = mp - f_in + f_out;
             let (xu, lu) = node_update(m_pre, mp, u0[c], [f_in, f_out], [fu_in[c], fu_out[c]]);
             let (xv, lv) = node_update(m_pre, mp, v0[c], [f_in, f_out], [fv_in[c], fv_out[c]]);
+            // Selects (`pick`), not branches, so that the loop vectorises.
             let empty = mp <= 0.0;
-            nu[c] = if empty { 0.0 } else { xu };
-            nv[c] = if empty { 0.0 } else { xv };
+            nu[c] = pick(empty, 0.0, xu);
+            nv[c] = pick(empty, 0.0, xv);
             // A void node's KE balance is round-off over almost no mass (module
             // `void_nodes`): none of it is returned as heat.
-            kl[c] = if empty || mp < void_mass { 0.0 } else { lu + lv };
+            kl[c] = pick(empty | (mp < void_mass), 0.0, lu + lv);
         }
     });
     std::mem::swap(xvel, &mut ws.node_u);
@@ -145,7 +146,7 @@ impl<'a> DualFlux<'a> {
 /// A node's KE loss per unit of its mass (J/kg); none for an empty node.
 #[inline(always)]
 fn specific_loss(mass: f64, loss: f64) -> f64 {
-    if mass > 0.0 { loss / mass } else { 0.0 }
+    pick(mass > 0.0, loss / mass, 0.0)
 }
 
 /// The MC-limited donor value of a velocity component on a dual face, from the
@@ -202,5 +203,5 @@ fn heat_cells(g: &Grid, node_mass: &[f64], loss: &[f64], e1: &mut [f64], record:
 #[inline(always)]
 fn cell_heat(m: [f64; 4], l: [f64; 4], e: f64) -> f64 {
     let de = 0.25 * ((specific_loss(m[0], l[0]) + specific_loss(m[1], l[1])) + (specific_loss(m[2], l[2]) + specific_loss(m[3], l[3])));
-    if de >= 0.0 || e <= 0.0 { de.max(0.0) } else { de.max(-0.5 * e) }
+    pick((de >= 0.0) | (e <= 0.0), de.max(0.0), de.max(-0.5 * e))
 }

@@ -70,6 +70,16 @@ impl Row {
     }
 }
 
+/// `if take_a { a } else { b }`, as a bit mask. For a plain `if` between two loaded
+/// values LLVM selects the address instead and then loads each vector lane on its
+/// own; the mask keeps both loads whole and selects with one vector blend. The
+/// result is the same value, bit for bit.
+#[inline(always)]
+pub fn pick(take_a: bool, a: f64, b: f64) -> f64 {
+    let mask = u64::from(take_a).wrapping_neg();
+    f64::from_bits((a.to_bits() & mask) | (b.to_bits() & !mask))
+}
+
 /// Value `c` of four windows (as returned by [`Row::cell_corners`]).
 #[inline(always)]
 pub fn at4(w: &[&[f64]; 4], c: usize) -> [f64; 4] {

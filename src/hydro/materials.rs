@@ -18,7 +18,7 @@
 //! volume it gives up becomes void (SALEc `calculate_state_correct`). This is how
 //! spall and free surfaces open space in the grid.
 
-use super::kernel::par_rows;
+use super::kernel::{par_rows, pick};
 use crate::eos::table::TableHint;
 use crate::eos::{Eos, EquationOfState};
 use crate::grid::Grid;
@@ -517,23 +517,27 @@ fn partial_pressure(vf: &[&[f64]], rho: &[&[f64]], p: &[&[f64]], c: &[&[f64]], s
     // per-cell loop would (adding 0.0 for an absent material leaves a sum that
     // starts at +0.0 unchanged), so that the loops vectorise.
     let len = p_cell.len();
-    let (mut stiffness, mut mass, mut present, mut only) = ([0.0; BLOCK], [0.0; BLOCK], [0u8; BLOCK], [0u8; BLOCK]);
+    // `single`: the sound speed of the last material present, the cell's when only
+    // one is. All of one length, so that the loops carry no bounds checks, and with
+    // selects (`pick`) instead of conditional loads: either stops the vectoriser.
+    let (mut stiffness, mut mass, mut present, mut single) = ([0.0; BLOCK], [0.0; BLOCK], [0u8; BLOCK], [0.0; BLOCK]);
+    let (stiffness, mass, present, single, c_cell) = (&mut stiffness[..len], &mut mass[..len], &mut present[..len], &mut single[..len], &mut c_cell[..len]);
     p_cell.fill(0.0);
     for m in 0..vf.len() {
         let (f, rho, p, c) = (&vf[m][start..][..len], &rho[m][start..][..len], &p[m][start..][..len], &c[m][start..][..len]);
         for k in 0..len {
             let on = f[k] > F_EPS;
-            p_cell[k] += if on { f[k] * p[k] } else { 0.0 };
-            stiffness[k] += if on { f[k] * rho[k] * c[k] * c[k] } else { 0.0 };
-            mass[k] += if on { f[k] * rho[k] } else { 0.0 };
+            p_cell[k] += pick(on, f[k] * p[k], 0.0);
+            stiffness[k] += pick(on, f[k] * rho[k] * c[k] * c[k], 0.0);
+            mass[k] += pick(on, f[k] * rho[k], 0.0);
             present[k] += u8::from(on);
-            only[k] = if on { m as u8 } else { only[k] };
+            single[k] = pick(on, c[k], single[k]);
         }
     }
     for k in 0..len {
         c_cell[k] = match present[k] {
             0 => 0.0,
-            1 => c[only[k] as usize][start + k],
+            1 => single[k],
             _ if mass[k] > 0.0 => (stiffness[k] / mass[k]).sqrt(),
             _ => c[..vf.len()].iter().map(|cm| cm[start + k]).fold(0.0, f64::max),
         };

@@ -260,13 +260,15 @@ pub fn stage_list(params: &Params, mats: Option<&MaterialState>) -> Vec<Stage> {
 fn longitudinal_speed(params: &[Option<crate::strength::StrengthParams>], (vf, rho, c): (&[&[f64]], &[&[f64]], &[&[f64]]), start: usize, c_cell: &mut [f64]) {
     let len = c_cell.len();
     let (mut modulus, mut mass, mut present, mut single) = ([0.0; materials::BLOCK], [0.0; materials::BLOCK], [0u8; materials::BLOCK], [0.0; materials::BLOCK]);
+    // All of one length: no bounds checks, so the loops vectorise.
+    let (modulus, mass, present, single) = (&mut modulus[..len], &mut mass[..len], &mut present[..len], &mut single[..len]);
     for (n, p) in params.iter().enumerate() {
-        let poisson = p.as_ref().map(|p| p.poisson);
+        let (strong, poisson) = (p.is_some(), p.as_ref().map_or(0.0, |p| p.poisson));
         let (f, rho, c) = (&vf[n][start..][..len], &rho[n][start..][..len], &c[n][start..][..len]);
         for i in 0..len {
-            let on = !(f[i] <= materials::F_EPS || rho[i] <= 0.0);
+            let on = !(f[i] <= materials::F_EPS) & !(rho[i] <= 0.0);
             let cm = c[i];
-            let shear = poisson.map_or(0.0, |nu| crate::strength::shear_modulus(rho[i] * cm * cm, nu));
+            let shear = if strong { crate::strength::shear_modulus(rho[i] * cm * cm, poisson) } else { 0.0 };
             modulus[i] += if on { f[i] * (rho[i] * cm * cm + 4.0 * shear / 3.0) } else { 0.0 };
             mass[i] += if on { f[i] * rho[i] } else { 0.0 };
             present[i] += u8::from(on);
@@ -671,7 +673,7 @@ impl Solver {
         // Predictor: half-step volume change from u⁰.
         {
             let (u, v) = (&s.xvel0, &s.yvel0);
-            kernel::par_fill(&g, &mut ws.cell_a, all.0, all.1, |k, _, _| pdv::predicted_volume_change(&g, dt, u, v, k));
+            pdv::predicted_volume_changes(&g, dt, u, v, &mut ws.cell_a);
         }
         mats.mixed_pdv(&g, &ws.cell_a, &s.viscosity, None, &s.density0);
         let t_eos = std::time::Instant::now();
@@ -695,7 +697,7 @@ impl Solver {
         }
         {
             let (fx, fy) = (&ws.vol_flux_x, &ws.vol_flux_y);
-            kernel::par_fill(&g, &mut ws.cell_a, all.0, all.1, |k, _, _| pdv::flux_volume_change(&g, fx, fy, k));
+            pdv::flux_volume_changes(&g, fx, fy, &mut ws.cell_a);
         }
         let work = if mats.stress.is_some() { Some(&ws.heat[..]) } else { hourglass.then_some(&ws.hg_work[..]) };
         mats.mixed_pdv(&g, &ws.cell_a, &s.viscosity, work, &s.density0);

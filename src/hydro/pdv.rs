@@ -57,24 +57,33 @@ pub fn pdv_correct(
     });
 }
 
-/// Half-step volume change of cell `k` (m² per unit depth) from the node velocities
-/// u⁰: ½ Δt A ∇·u⁰ with the divergence of the rectangle's corner velocities.
-#[inline(always)]
-pub fn predicted_volume_change(g: &Grid, dt: f64, u: &[f64], v: &[f64], k: usize) -> f64 {
-    let s = g.stride();
-    let (ll, lr, ul, ur) = (k, k + 1, k + s, k + s + 1);
-    half_step_volume_change(g, dt, [u[ll], u[lr], u[ul], u[ur]], [v[ll], v[lr], v[ul], v[ur]])
+/// Half-step volume change of every interior cell (m² per unit depth) from the
+/// node velocities u⁰: ½ Δt A ∇·u⁰ with the divergence of the rectangle's corner
+/// velocities.
+pub fn predicted_volume_changes(g: &Grid, dt: f64, u: &[f64], v: &[f64], out: &mut [f64]) {
+    let s = g.stride() as isize;
+    par_rows(g, [out], (0, g.nx as isize - 1), (0, g.ny as isize - 1), |r, [dv]| {
+        let (uc, vc) = (r.cell_corners(u, s), r.cell_corners(v, s));
+        for c in 0..r.n {
+            dv[c] = half_step_volume_change(g, dt, at4(&uc, c), at4(&vc, c));
+        }
+    });
 }
 
-/// [`predicted_volume_change`] from the corner velocities (ll, lr, ul, ur).
+/// The half-step volume change of one cell from its corner velocities (ll, lr, ul, ur).
 #[inline(always)]
 pub fn half_step_volume_change(g: &Grid, dt: f64, [ull, ulr, uul, uur]: [f64; 4], [vll, vlr, vul, vur]: [f64; 4]) -> f64 {
     0.5 * dt * (0.5 * g.dy * ((ulr + uur) - (ull + uul)) + 0.5 * g.dx * ((vul + vur) - (vll + vlr)))
 }
 
-/// Full-step volume change of cell `k` from the face volume fluxes (the same
-/// volumes the remap starts from, so mass is consistent to round-off).
-#[inline(always)]
-pub fn flux_volume_change(g: &Grid, vol_flux_x: &[f64], vol_flux_y: &[f64], k: usize) -> f64 {
-    (vol_flux_x[k + 1] - vol_flux_x[k]) + (vol_flux_y[k + g.stride()] - vol_flux_y[k])
+/// Full-step volume change of every interior cell from the face volume fluxes (the
+/// same volumes the remap starts from, so mass is consistent to round-off).
+pub fn flux_volume_changes(g: &Grid, vol_flux_x: &[f64], vol_flux_y: &[f64], out: &mut [f64]) {
+    let s = g.stride() as isize;
+    par_rows(g, [out], (0, g.nx as isize - 1), (0, g.ny as isize - 1), |r, [dv]| {
+        let (fx0, fx1, fy0, fy1) = (r.at(vol_flux_x, 0), r.at(vol_flux_x, 1), r.at(vol_flux_y, 0), r.at(vol_flux_y, s));
+        for c in 0..r.n {
+            dv[c] = (fx1[c] - fx0[c]) + (fy1[c] - fy0[c]);
+        }
+    });
 }

@@ -8,7 +8,7 @@
 //! power s:ε̇ of the step goes to heat in `pdv_correct` (all of it, as in iSALE), and
 //! the nodal forces take −(P + q) I + s.
 
-use super::kernel::{at4, par_rows};
+use super::kernel::{at4, par_rows, pick};
 use super::materials::{F_EPS, MaterialState};
 use crate::grid::Grid;
 use crate::strength::{self, Deviator, ReturnResult, SofteningFloor, StrengthParams};
@@ -152,8 +152,8 @@ impl StressState {
                     for c in 0..r.n {
                         let m_post = rho[c] * vol[c];
                         let m_pre = m_post - (f_in[c] - f_out[c]);
-                        let donor_in = if f_in[c] > 0.0 { a_up[c] } else { a_0[c] };
-                        let donor_out = if f_out[c] > 0.0 { a_0[c] } else { a_dn[c] };
+                        let donor_in = pick(f_in[c] > 0.0, a_up[c], a_0[c]);
+                        let donor_out = pick(f_out[c] > 0.0, a_0[c], a_dn[c]);
                         let value = (a_0[c] * m_pre + f_in[c] * donor_in - f_out[c] * donor_out) / m_post;
                         // An emptied cell keeps nothing.
                         out[c] = if m_post <= 0.0 { 0.0 } else { value };
