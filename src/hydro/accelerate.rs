@@ -4,6 +4,7 @@
 //! the loop is race-free. The nodal mass is a quarter of each cell's mass.
 
 use super::kernel::{par_rows, pick};
+use super::materials::BLOCK;
 use crate::grid::Grid;
 
 /// u¹ = u⁰ + Δt F / M on nodes `0..=nx × 0..=ny`; `kh` adds anti-hourglass forces.
@@ -63,21 +64,30 @@ pub fn accelerate_deviatoric(
         let (xx, yy, xy) = (r.node_cells(sxx, si), r.node_cells(syy, si), r.node_cells(sxy, si));
         let khc = kh.map(|(kx, ky)| (r.node_cells(kx, si), r.node_cells(ky, si)));
         let (u_old, v_old) = (r.at(u0, 0), r.at(v0, 0));
-        for c in 0..r.n {
-            let [sw, se, nw, ne] = [0, 1, 2, 3];
-            let m = 0.25 * vol * ((rc[sw][c] + rc[se][c]) + (rc[nw][c] + rc[ne][c]));
-            // σ_xx = −(P + q) + s_xx, σ_yy = −(P + q) + s_yy, σ_xy = s_xy.
-            let sx = |n: usize| xx[n][c] - (pc[n][c] + qc[n][c]);
-            let sy = |n: usize| yy[n][c] - (pc[n][c] + qc[n][c]);
-            let mut fx = hx * ((sx(ne) + sx(se)) - (sx(nw) + sx(sw))) + hy * ((xy[ne][c] + xy[nw][c]) - (xy[sw][c] + xy[se][c]));
-            let mut fy = hy * ((sy(ne) + sy(nw)) - (sy(sw) + sy(se))) + hx * ((xy[ne][c] + xy[se][c]) - (xy[nw][c] + xy[sw][c]));
-            if let Some((kx, ky)) = &khc {
-                fx += (kx[nw][c] + kx[se][c]) - (kx[ne][c] + kx[sw][c]);
-                fy += (ky[nw][c] + ky[se][c]) - (ky[ne][c] + ky[sw][c]);
+        // In blocks through local buffers, which no input can alias: the loop then
+        // vectorises without run-time overlap checks.
+        let (mut ub, mut vb) = ([0.0; BLOCK], [0.0; BLOCK]);
+        for start in (0..r.n).step_by(BLOCK) {
+            let len = BLOCK.min(r.n - start);
+            let (ub, vb) = (&mut ub[..len], &mut vb[..len]);
+            for i in 0..len {
+                let c = start + i;
+                let [sw, se, nw, ne] = [0, 1, 2, 3];
+                let m = 0.25 * vol * ((rc[sw][c] + rc[se][c]) + (rc[nw][c] + rc[ne][c]));
+                // σ_xx = −(P + q) + s_xx, σ_yy = −(P + q) + s_yy, σ_xy = s_xy.
+                let sx = |n: usize| xx[n][c] - (pc[n][c] + qc[n][c]);
+                let sy = |n: usize| yy[n][c] - (pc[n][c] + qc[n][c]);
+                let mut fx = hx * ((sx(ne) + sx(se)) - (sx(nw) + sx(sw))) + hy * ((xy[ne][c] + xy[nw][c]) - (xy[sw][c] + xy[se][c]));
+                let mut fy = hy * ((sy(ne) + sy(nw)) - (sy(sw) + sy(se))) + hx * ((xy[ne][c] + xy[se][c]) - (xy[nw][c] + xy[sw][c]));
+                if let Some((kx, ky)) = &khc {
+                    fx += (kx[nw][c] + kx[se][c]) - (kx[ne][c] + kx[sw][c]);
+                    fy += (ky[nw][c] + ky[se][c]) - (ky[ne][c] + ky[sw][c]);
+                }
+                let moving = m > 0.0;
+                (ub[i], vb[i]) = (pick(moving, u_old[c] + dt * fx / m, 0.0), pick(moving, v_old[c] + dt * fy / m, 0.0));
             }
-            // Selects, not a branch: the loop then vectorises.
-            let moving = m > 0.0;
-            (u_new[c], v_new[c]) = (pick(moving, u_old[c] + dt * fx / m, 0.0), pick(moving, v_old[c] + dt * fy / m, 0.0));
+            u_new[start..][..len].copy_from_slice(ub);
+            v_new[start..][..len].copy_from_slice(vb);
         }
     });
 }

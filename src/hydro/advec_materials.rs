@@ -8,7 +8,7 @@
 
 use super::advec_cell::{extents, spans, sweep_volumes, upwind_cells};
 use super::interface::{HalfPlane, youngs_normal};
-use super::kernel::{MAX_PHASES, par_row_chunks, par_rows, superbee_slope};
+use super::kernel::{MAX_PHASES, par_row_chunks, par_rows, pick, superbee_slope};
 use super::materials::{BLOCK, F_EPS, MaterialState};
 use super::{Direction, Workspace};
 use crate::grid::{GHOST, Grid};
@@ -303,18 +303,25 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
             // compression. A mixture of two states on the (concave) master curve lies
             // on its less compacted side; `EpsAlpha::update` returns it to the curve
             // at the next compression.
+            // Two passes: the arithmetic, with selects so that it vectorises, leaves
+            // W/ρ where it is defined (then > 0) and −1 where ε_v stays; the
+            // logarithms (library calls) follow.
             let (a, ev, w) = ([r.at(a, -d), r.at(a, 0), r.at(a, d)], r.at(ev, 0), [r.at(w, -d), r.at(w, 0), r.at(w, d)]);
             for c in 0..r.n {
                 let v_pre = vf[c] * pre[c];
                 let v = v_pre + fv_in[c] - fv_out[c];
                 let (from_behind, to_ahead) = (fv_in[c] > 0.0, fv_out[c] > 0.0);
-                let donors = |x: [&[f64]; 3]| (if from_behind { x[0][c] } else { x[1][c] }, if to_ahead { x[1][c] } else { x[2][c] });
+                let donors = |x: [&[f64]; 3]| (pick(from_behind, x[0][c], x[1][c]), pick(to_ahead, x[1][c], x[2][c]));
                 let ((a_in, a_out), (w_in, w_out)) = (donors(a), donors(w));
                 let solid = (v_pre / a[1][c] + fv_in[c] / a_in - fv_out[c] / a_out) / v;
                 let w_mixed = (w[1][c] * v_pre + fv_in[c] * w_in - fv_out[c] * w_out) / v;
-                let (alpha, w_new) = if v <= 0.0 { (a[1][c], w[1][c]) } else { ((1.0 / solid).max(1.0), w_mixed) };
+                let empty = v <= 0.0;
+                let (alpha, w_new) = (pick(empty, a[1][c], (1.0 / solid).max(1.0)), pick(empty, w[1][c], w_mixed));
                 a_new[c] = alpha;
-                ev_new[c] = if rho_new[c] > 0.0 && w_new > 0.0 { (w_new / rho_new[c]).ln() } else { ev[c] };
+                ev_new[c] = pick((rho_new[c] > 0.0) & (w_new > 0.0), w_new / rho_new[c], -1.0);
+            }
+            for c in 0..r.n {
+                ev_new[c] = if ev_new[c] < 0.0 { ev[c] } else { ev_new[c].ln() };
             }
         });
         std::mem::swap(&mut mats.vf1[m], t0);

@@ -2,7 +2,7 @@
 //! (PHYSICS.md §1.4; SALE form): q = ρ (c2 L² (∇·u)² + c1 c L |∇·u|) for ∇·u < 0,
 //! with L = √(Δx Δy). Units: Pa.
 
-use super::kernel::{at4, par_rows};
+use super::kernel::{at4, par_rows, pick};
 use crate::grid::Grid;
 
 /// Cell velocity divergence (1/s) from the corner velocities (ll, lr, ul, ur),
@@ -21,7 +21,8 @@ pub fn viscosity(g: &Grid, c1: f64, c2: f64, rho: &[f64], c: &[f64], u: &[f64], 
         let (uc, vc, rho, c) = (r.cell_corners(u, s), r.cell_corners(v, s), r.at(rho, 0), r.at(c, 0));
         for k in 0..r.n {
             let div = corner_divergence(g, at4(&uc, k), at4(&vc, k));
-            q[k] = if div < 0.0 { rho[k] * (c2 * l * l * div * div + c1 * c[k] * l * (-div)) } else { 0.0 };
+            // A select, not a branch around the loads: the loop then vectorises.
+            q[k] = pick(div < 0.0, rho[k] * (c2 * l * l * div * div + c1 * c[k] * l * (-div)), 0.0);
         }
     });
 }

@@ -54,9 +54,11 @@ pub fn void_node_velocities(g: &Grid, m_void: f64, mass: &[f64], u: &[f64], v: &
     par_rows(g, [u_out, v_out], (0, g.nx as isize), (0, g.ny as isize), |r, [uo, vo]| {
         let (m0, u0, v0) = (r.at(mass, 0), r.at(u, 0), r.at(v, 0));
         let (mn, un, vn) = (nb_windows(&r, mass, s), nb_windows(&r, u, s), nb_windows(&r, v, s));
+        // Every node's own velocity first (a plain copy), then the few void nodes.
+        uo.copy_from_slice(u0);
+        vo.copy_from_slice(v0);
         for k in 0..r.n {
             if m0[k] >= m_void {
-                (uo[k], vo[k]) = (u0[k], v0[k]);
                 continue;
             }
             let (mut w, mut pu, mut pv) = (0.0, 0.0, 0.0);
