@@ -278,9 +278,9 @@ impl MaterialState {
                     let len = BLOCK.min(r.n - start);
                     let (fsum, mut heat_of) = (fraction_sum(&fr[..nm], start, len), [0.0; BLOCK]);
                     if let Some((w, rho_cell)) = heat {
-                        let (w, rho_cell) = (&w[start..][..len], &rho_cell[start..][..len]);
+                        let (w, rho_cell, heat_of) = (&w[start..][..len], &rho_cell[start..][..len], &mut heat_of[..len]);
                         for i in 0..len {
-                            heat_of[i] = if rho_cell[i] > 0.0 { w[i] / (rho_cell[i] * vol) } else { 0.0 };
+                            heat_of[i] = pick(rho_cell[i] > 0.0, w[i] / (rho_cell[i] * vol), 0.0);
                         }
                     }
                     // Every cell as if it held no void (selected, so the loop vectorises) ...
