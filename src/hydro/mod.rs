@@ -260,7 +260,8 @@ pub fn stage_list(params: &Params, mats: Option<&MaterialState>) -> Vec<Stage> {
 fn longitudinal_speed(params: &[Option<crate::strength::StrengthParams>], (vf, rho, c): (&[&[f64]], &[&[f64]], &[&[f64]]), start: usize, c_cell: &mut [f64]) {
     let len = c_cell.len();
     let (mut modulus, mut mass, mut present, mut single) = ([0.0; materials::BLOCK], [0.0; materials::BLOCK], [0u8; materials::BLOCK], [0.0; materials::BLOCK]);
-    // All of one length: no bounds checks, so the loops vectorise.
+    // All of one length (no bounds checks) and with selects (no conditional loads),
+    // so that the loops vectorise.
     let (modulus, mass, present, single) = (&mut modulus[..len], &mut mass[..len], &mut present[..len], &mut single[..len]);
     for (n, p) in params.iter().enumerate() {
         let (strong, poisson) = (p.is_some(), p.as_ref().map_or(0.0, |p| p.poisson));
@@ -269,10 +270,10 @@ fn longitudinal_speed(params: &[Option<crate::strength::StrengthParams>], (vf, r
             let on = !(f[i] <= materials::F_EPS) & !(rho[i] <= 0.0);
             let cm = c[i];
             let shear = if strong { crate::strength::shear_modulus(rho[i] * cm * cm, poisson) } else { 0.0 };
-            modulus[i] += if on { f[i] * (rho[i] * cm * cm + 4.0 * shear / 3.0) } else { 0.0 };
-            mass[i] += if on { f[i] * rho[i] } else { 0.0 };
+            modulus[i] += kernel::pick(on, f[i] * (rho[i] * cm * cm + 4.0 * shear / 3.0), 0.0);
+            mass[i] += kernel::pick(on, f[i] * rho[i], 0.0);
             present[i] += u8::from(on);
-            single[i] = if on { (cm * cm + 4.0 * shear / (3.0 * rho[i])).sqrt() } else { single[i] };
+            single[i] = kernel::pick(on, (cm * cm + 4.0 * shear / (3.0 * rho[i])).sqrt(), single[i]);
         }
     }
     for i in 0..len {
