@@ -204,16 +204,24 @@ fn advance_nodes(
 ) {
     let kh = hourglass.then(|| (&ws.kh_x[..], &ws.kh_y[..]));
     accelerate::accelerate_deviatoric(g, dt, &s.density0, &s.pressure, &s.viscosity, kh, dev, &s.xvel0, &s.yvel0, &mut s.xvel1, &mut s.yvel1);
+    node_boundaries(g, bc, &mut s.xvel1, &mut s.yvel1);
     if void_mass > 0.0 {
+        // With the halos of this step's velocities: a void node on the boundary
+        // takes its neighbours' across it.
         void_nodes(g, void_mass, &s.density0, &mut s.xvel1, &mut s.yvel1, ws);
+        node_boundaries(g, bc, &mut s.xvel1, &mut s.yvel1);
     }
-    bc.enforce_walls(g, &mut s.xvel1, &mut s.yvel1);
-    bc.fill_nodes(g, &mut s.xvel1, Component::X);
-    bc.fill_nodes(g, &mut s.yvel1, Component::Y);
     flux_calc::flux_calc(g, dt, &s.xvel0, &s.yvel0, &s.xvel1, &s.yvel1, &mut ws.vol_flux_x, &mut ws.vol_flux_y);
     if hourglass {
         hourglass::hourglass_work(g, dt, &ws.kh_x, &ws.kh_y, &s.xvel0, &s.yvel0, &s.xvel1, &s.yvel1, &mut ws.hg_work);
     }
+}
+
+/// Wall conditions and halos of the node velocities `u`, `v`.
+fn node_boundaries(g: &Grid, bc: &Boundaries, u: &mut [f64], v: &mut [f64]) {
+    bc.enforce_walls(g, u, v);
+    bc.fill_nodes(g, u, Component::X);
+    bc.fill_nodes(g, v, Component::Y);
 }
 
 /// Stage `void_nodes` (module `void_nodes`): nodes below `void_mass` take their
@@ -446,8 +454,25 @@ impl Solver {
     }
 
     /// The stable time step of the current state (before growth caps), and its cell.
+    /// It evaluates the derived fields (EOS, q, the longitudinal sound speed) as the
+    /// first stages of a cycle would, but opens no void, and leaves the next cycle to
+    /// evaluate them afresh: the state and the results of the run are unchanged.
     pub fn stable_dt(&mut self) -> (f64, (isize, isize)) {
+        self.evaluate_eos();
+        let limit = self.limit_from_derived();
+        self.eos_fresh = false;
+        limit
+    }
+
+    /// Stages `eos` to `timestep` of a cycle: the derived fields, with void opened
+    /// where a material fails, and the stable step from them.
+    fn timestep_limit(&mut self) -> (f64, (isize, isize)) {
         self.stage_eos();
+        self.limit_from_derived()
+    }
+
+    /// q, the longitudinal sound speed and the CFL limit, from the level-0 EOS.
+    fn limit_from_derived(&mut self) -> (f64, (isize, isize)) {
         if self.params.viscosity_bulk_sound {
             // q with the bulk sound speed, before the time step's longitudinal one.
             self.stage_viscosity();
@@ -569,7 +594,7 @@ impl Solver {
     }
 
     fn cycle_inner(&mut self, t_stop: f64, diagnose: bool) -> Result<CycleInfo, SolverError> {
-        let (limit, cell) = self.stable_dt();
+        let (limit, cell) = self.timestep_limit();
         if !limit.is_finite() && limit != f64::INFINITY || limit.is_nan() {
             return Err(SolverError::NonFinite { cell, time: self.state.time, cycle: self.state.cycle });
         }
@@ -788,6 +813,7 @@ impl Solver {
         };
         advec_mom::advec_mom(&g, dir, ke_fix, self.void_node_mass, &s.density1, &mut s.energy1, &mut s.xvel1, &mut s.yvel1, &mut self.ws);
         if self.void_node_mass > 0.0 {
+            node_boundaries(&g, &self.bc, &mut s.xvel1, &mut s.yvel1);
             void_nodes(&g, self.void_node_mass, &s.density1, &mut s.xvel1, &mut s.yvel1, &mut self.ws);
         }
         if self.params.remap_ke_fix {
@@ -849,9 +875,30 @@ impl Solver {
         out
     }
 
-    /// Pressure of the current (ρ⁰, e⁰), interior cells row-major.
+    /// Pressure of the current (ρ⁰, e⁰), interior cells row-major. It evaluates the
+    /// equation of state into the derived fields (which the next cycle then reuses)
+    /// and changes nothing of the state: a run's results do not depend on when, or
+    /// how often, it is observed.
     pub fn pressure(&mut self) -> Vec<f64> {
-        self.stage_eos();
+        self.evaluate_eos();
         self.state.grid.interior_cells(&self.state.pressure)
+    }
+
+    /// The level-0 equation of state into the cell's (and each material's) pressure
+    /// and sound speed, with their halos; no void opens here (stage `eos` does that).
+    fn evaluate_eos(&mut self) {
+        if self.materials.is_some() {
+            if !self.eos_fresh {
+                self.material_eos();
+                self.eos_fresh = true;
+            }
+        } else {
+            let t0 = std::time::Instant::now();
+            let s = &mut self.state;
+            eos_update::eos_update(&s.grid, &self.eos, &s.density0, &s.energy0, &mut s.pressure, &mut s.soundspeed);
+            self.eos_seconds += t0.elapsed().as_secs_f64();
+        }
+        self.bc.fill_cells(&self.state.grid, &mut self.state.pressure);
+        self.bc.fill_cells(&self.state.grid, &mut self.state.soundspeed);
     }
 }
