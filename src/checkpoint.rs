@@ -33,7 +33,7 @@ use std::path::{Path, PathBuf};
 /// First bytes of every checkpoint file.
 pub const MAGIC: &[u8; 8] = b"MSHCKPT\n";
 /// Layout version of the header and body; bumped on any incompatible change.
-pub const FORMAT_VERSION: u32 = 2;
+pub const FORMAT_VERSION: u32 = 3;
 /// Largest header accepted when reading (the real one is about 100 bytes).
 const MAX_HEADER: usize = 1 << 16;
 
@@ -192,6 +192,7 @@ pub fn read(path: &Path, scene: &Scene, fresh: Solver) -> Result<(Solver, RunPro
     if solver.state.grid != fresh.state.grid {
         return Err(fail(path, "its grid differs from the scene's"));
     }
+    solver.restore_stages(&fresh);
     solver.eos = fresh.eos;
     solver.void_node_mass = fresh.void_node_mass;
     match (solver.materials.as_mut(), fresh.materials) {

@@ -38,3 +38,107 @@ fn observing_a_run_does_not_change_it() {
     assert_eq!(plain.state.cycle, watched.state.cycle);
     assert!(state_bits(&plain) == state_bits(&watched), "observed run differs from the unobserved one");
 }
+
+/// A shipped scene (path from the repository root) with overrides.
+fn shipped(path: &str, sets: &[&str]) -> Solver {
+    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
+    let text = std::fs::read_to_string(&file).unwrap();
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    setup::solver(&parse_scene(&text, path, &sets).unwrap())
+}
+
+fn names(s: &Solver) -> Vec<&'static str> {
+    s.stages().iter().map(|s| s.name()).collect()
+}
+
+/// Runs `cycles` cycles and checks that every kind of stage was entered exactly as
+/// often as the list holds it, times the cycles: none that is not in the list.
+fn entered_as_listed(mut s: Solver, cycles: u64) {
+    let listed = names(&s);
+    for _ in 0..cycles {
+        s.cycle(f64::INFINITY, false).unwrap();
+    }
+    for (name, count) in s.stage_entries() {
+        let times = listed.iter().filter(|n| **n == name).count() as u64;
+        assert_eq!(count, times * cycles, "stage {name}: entered {count} times in {cycles} cycles, listed {times} times in {listed:?}");
+    }
+}
+
+/// The list each kind of scene runs: only the physics it holds.
+#[test]
+fn the_cycle_runs_its_stage_list_and_nothing_else() {
+    let remap = |cells: &str, tail: &[&'static str]| -> Vec<&'static str> {
+        let mut v = Vec::new();
+        for _ in 0..2 {
+            v.push(if cells == "cell" { "advec_cell" } else { "advec_materials" });
+            v.push("advec_mom");
+            if cells == "materials" {
+                v.push("void_nodes");
+            }
+        }
+        v.push("reset_field");
+        v.extend(tail);
+        v
+    };
+    let cases: Vec<(&str, Solver, Vec<&'static str>)> = vec![
+        (
+            "one gas",
+            shipped("configs/verification/sod_x.toml", &[]),
+            [vec!["eos", "viscosity", "timestep", "pdv_predict", "accelerate", "flux_calc", "pdv_correct"], remap("cell", &[])].concat(),
+        ),
+        (
+            "one gas, anti-hourglass forces",
+            shipped("configs/verification/sod_x.toml", &["numerics.hourglass=0.05"]),
+            [vec!["eos", "viscosity", "timestep", "pdv_predict", "hourglass", "accelerate", "flux_calc", "pdv_correct"], remap("cell", &[])].concat(),
+        ),
+        (
+            "two fluids, pressure relaxation",
+            shipped("configs/verification/water_air.toml", &[]),
+            [vec!["eos", "viscosity", "timestep", "pdv_predict", "accelerate", "void_nodes", "flux_calc", "pdv_correct", "relax_pressures"], remap("materials", &[])].concat(),
+        ),
+        (
+            "strength, porosity, tracers",
+            shipped("configs/bench/planar_porous.toml", &[]),
+            [
+                vec!["eos", "void_insertion", "viscosity", "longitudinal_speed", "timestep", "strength", "pdv_predict", "accelerate", "void_nodes", "flux_calc", "pdv_correct", "compaction"],
+                remap("materials", &["tracers"]),
+            ]
+            .concat(),
+        ),
+        (
+            "q with the longitudinal speed",
+            shipped("configs/bench/planar_porous.toml", &["numerics.viscosity_sound_speed=\"longitudinal\""]),
+            [
+                vec!["eos", "void_insertion", "longitudinal_speed", "viscosity", "timestep", "strength", "pdv_predict", "accelerate", "void_nodes", "flux_calc", "pdv_correct", "compaction"],
+                remap("materials", &["tracers"]),
+            ]
+            .concat(),
+        ),
+        (
+            "mesoscale reference: void, two materials, strength, porosity, tracers",
+            reference_small(),
+            [
+                vec!["eos", "void_insertion", "viscosity", "longitudinal_speed", "timestep", "strength", "pdv_predict", "accelerate", "void_nodes", "flux_calc", "pdv_correct", "compaction"],
+                remap("materials", &["tracers"]),
+            ]
+            .concat(),
+        ),
+    ];
+    for (what, solver, want) in cases {
+        assert_eq!(names(&solver), want, "{what}");
+        entered_as_listed(solver, 3);
+    }
+}
+
+/// `mesoshock check` prints the list the cycle runs.
+#[test]
+fn check_prints_the_list_that_runs() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    for (path, solver) in [("configs/verification/water_air.toml", shipped("configs/verification/water_air.toml", &[])), ("configs/bench/planar_porous.toml", shipped("configs/bench/planar_porous.toml", &[]))] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_mesoshock")).arg("check").arg(root.join(path)).output().unwrap();
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let text = String::from_utf8_lossy(&out.stdout);
+        let line = text.lines().find(|l| l.starts_with("stages")).expect("a stages line");
+        assert_eq!(line.trim_start_matches("stages").trim(), names(&solver).join(" → "), "{path}");
+    }
+}

@@ -91,3 +91,16 @@ pub fn accelerate_deviatoric(
         }
     });
 }
+
+impl super::Solver {
+    /// Stage `accelerate`. Reads ρ⁰, P, q, u⁰, the deviatoric stress and κh where
+    /// they exist. Writes u¹ with the wall conditions and its halos.
+    pub(super) fn stage_accelerate(&mut self, cx: &super::CycleContext) {
+        let (s, ws) = (&mut self.state, &self.ws);
+        let g = &s.grid;
+        let kh = (self.params.hourglass > 0.0).then(|| (&ws.kh_x[..], &ws.kh_y[..]));
+        let dev = self.materials.as_ref().and_then(|m| m.stress.as_ref()).map(|t| (&t.sxx[..], &t.syy[..], &t.sxy[..]));
+        accelerate_deviatoric(g, cx.dt, &s.density0, &s.pressure, &s.viscosity, kh, dev, &s.xvel0, &s.yvel0, &mut s.xvel1, &mut s.yvel1);
+        super::node_boundaries(g, &self.bc, &mut s.xvel1, &mut s.yvel1);
+    }
+}

@@ -122,3 +122,36 @@ pub fn advec_cell(g: &Grid, dir: Direction, first: bool, rho1: &mut Vec<f64>, e1
     std::mem::swap(rho1, &mut ws.cell_a);
     std::mem::swap(e1, &mut ws.cell_b);
 }
+
+impl super::Solver {
+    /// Stages `advec_cell` and `advec_materials`: one remap sweep of the cells along
+    /// `dir` (`first`: the cycle's first sweep). Reads ρ¹, e¹, the volume fluxes (per
+    /// material the level-1 state, the interfaces, the stress). Writes ρ¹, e¹ (per
+    /// material f¹, ρ¹, e¹, α¹, ε_v¹, the stress) with their halos, the sweep's mass
+    /// fluxes and volumes, and the mass that left through the boundary.
+    pub(super) fn stage_advec_cells(&mut self, dir: Direction, first: bool) {
+        let (s, ws, bc) = (&mut self.state, &mut self.ws, &self.bc);
+        let g = &s.grid;
+        match self.materials.as_mut() {
+            None => advec_cell(g, dir, first, &mut s.density1, &mut s.energy1, ws),
+            Some(m) => {
+                super::advec_materials::advec_materials(g, dir, first, m, ws, &mut s.density1, &mut s.energy1);
+                for a in m.vf1.iter_mut().chain(m.rho1.iter_mut()).chain(m.e1.iter_mut()) {
+                    bc.fill_cells(g, a);
+                }
+                for a in m.alpha1.iter_mut().chain(m.epsv1.iter_mut()).filter(|a| !a.is_empty()) {
+                    bc.fill_cells(g, a);
+                }
+                if let Some(t) = m.stress.as_mut() {
+                    t.advect(g, dir.offset(g), &ws.mass_flux, &s.density1, &ws.post_vol);
+                    for a in t.fields_mut() {
+                        bc.fill_cells(g, a);
+                    }
+                }
+            }
+        }
+        self.mass_outflow += super::diagnostics::boundary_mass_outflow(g, dir, &ws.mass_flux);
+        bc.fill_cells(g, &mut s.density1);
+        bc.fill_cells(g, &mut s.energy1);
+    }
+}

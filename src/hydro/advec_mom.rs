@@ -205,3 +205,36 @@ fn cell_heat(m: [f64; 4], l: [f64; 4], e: f64) -> f64 {
     let de = 0.25 * ((specific_loss(m[0], l[0]) + specific_loss(m[1], l[1])) + (specific_loss(m[2], l[2]) + specific_loss(m[3], l[3])));
     pick((de >= 0.0) | (e <= 0.0), de.max(0.0), de.max(-0.5 * e))
 }
+
+impl super::Solver {
+    /// Stage `advec_mom`: one remap sweep of node momentum along `dir`. Reads the
+    /// remapped ρ¹, the sweep's mass fluxes and volumes, u¹. Writes u¹ with the wall
+    /// conditions and its halos, and with the DeBar fix the heat into e¹ (per
+    /// material too, the same specific heat for each) with its halos.
+    pub(super) fn stage_advec_mom(&mut self, dir: Direction) {
+        let (s, ws, bc) = (&mut self.state, &mut self.ws, &self.bc);
+        let g = &s.grid;
+        let ke_fix = match (self.params.remap_ke_fix, self.materials.is_some()) {
+            (false, _) => KeFix::Off,
+            (true, false) => KeFix::Heat,
+            (true, true) => KeFix::HeatAndRecord,
+        };
+        advec_mom(g, dir, ke_fix, self.void_node_mass, &s.density1, &mut s.energy1, &mut s.xvel1, &mut s.yvel1, ws);
+        if ke_fix == KeFix::HeatAndRecord {
+            let m = self.materials.as_mut().expect("per-material state");
+            for (e, vf) in m.e1.iter_mut().zip(&m.vf1) {
+                par_rows(g, [e], (0, g.nx as isize - 1), (0, g.ny as isize - 1), |r, [e]| {
+                    let (vf, heat) = (r.at(vf, 0), r.at(&ws.heat, 0));
+                    for c in 0..r.n {
+                        e[c] = if vf[c] > 0.0 { e[c] + heat[c] } else { e[c] };
+                    }
+                });
+                bc.fill_cells(g, e);
+            }
+        }
+        if ke_fix != KeFix::Off {
+            bc.fill_cells(g, &mut s.energy1);
+        }
+        super::node_boundaries(g, bc, &mut s.xvel1, &mut s.yvel1);
+    }
+}

@@ -28,3 +28,11 @@ fn face_fluxes(g: &Grid, out: &mut [f64], ir: Span, jr: Span, coef: f64, a: &[f6
         }
     });
 }
+
+impl super::Solver {
+    /// Stage `flux_calc`. Reads u⁰, u¹. Writes the face volume fluxes.
+    pub(super) fn stage_flux_calc(&mut self, cx: &super::CycleContext) {
+        let (s, ws) = (&self.state, &mut self.ws);
+        flux_calc(&s.grid, cx.dt, &s.xvel0, &s.yvel0, &s.xvel1, &s.yvel1, &mut ws.vol_flux_x, &mut ws.vol_flux_y);
+    }
+}

@@ -30,3 +30,12 @@ pub fn hourglass_work(g: &Grid, dt: f64, kh_x: &[f64], kh_y: &[f64], u0: &[f64],
         dt * (kh_x[k] * mode(u0, u1) + kh_y[k] * mode(v0, v1))
     });
 }
+
+impl super::Solver {
+    /// Stage `hourglass`. Reads ρ⁰, the predicted c and u⁰. Writes κh (halos
+    /// included); `pdv_correct` returns the forces' work as heat.
+    pub(super) fn stage_hourglass(&mut self) {
+        let (s, ws) = (&self.state, &mut self.ws);
+        hourglass_modes(&s.grid, self.params.hourglass, &s.density0, &s.soundspeed, &s.xvel0, &s.yvel0, &mut ws.kh_x, &mut ws.kh_y);
+    }
+}

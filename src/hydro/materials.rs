@@ -366,6 +366,15 @@ impl MaterialState {
         });
     }
 
+    /// The cell's level-1 density and energy from its materials', and the halos of
+    /// the materials' f¹, ρ¹, e¹ (the callers fill the cell's).
+    pub fn finish_level1(&mut self, g: &Grid, bc: &crate::bvals::Boundaries, rho_cell: &mut [f64], e_cell: &mut [f64]) {
+        self.means_level1(g, rho_cell, e_cell);
+        for a in self.vf1.iter_mut().chain(self.rho1.iter_mut()).chain(self.e1.iter_mut()) {
+            bc.fill_cells(g, a);
+        }
+    }
+
     /// Pressure relaxation of void-free mixed cells (docs/physics.md §2.3 (b)), on level `1`:
     /// materials exchange volume δ_m = f_m (P_m − P*)/K_m, K_m = ρ_m c_m², with
     /// P* = Σ(f_m P_m/K_m)/Σ(f_m/K_m), so Σ δ_m = 0, and each does the work −P* δ_m

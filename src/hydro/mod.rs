@@ -1,17 +1,26 @@
-//! The SALE-type Lagrangian-remap solver. A cycle is a short list of named stages,
-//! built once from the scene so that a scene pays only for the physics it uses:
+//! The SALE-type Lagrangian-remap solver. A cycle is the list of named stages that
+//! [`stage_list`] builds once from the scene, so that a scene pays only for the
+//! physics it uses, and [`Solver::cycle`] runs exactly that list, one call per stage
+//! ([`Solver::run_stage`]). A reference mesoscale scene runs
 //!
 //! ```text
-//! eos → viscosity → timestep → pdv_predict → eos(predicted) → [hourglass] → accelerate
-//!     → [void_nodes] → flux_calc → pdv_correct → advec_cell(x|y) → advec_mom(x|y)
-//!     → [void_nodes] → advec_cell(y|x) → advec_mom(y|x) → [void_nodes] → reset_field
-//!     → [diagnostics]
+//! eos → void_insertion → viscosity → longitudinal_speed → timestep → strength
+//!     → pdv_predict → accelerate → void_nodes → flux_calc → pdv_correct → compaction
+//!     → advec_materials → advec_mom → void_nodes → advec_materials → advec_mom
+//!     → void_nodes → reset_field → tracers
 //! ```
-//! (with per-material state, `advec_materials` takes the place of `advec_cell`, and
-//! `void_nodes` gives nodes that hold almost no mass their neighbours' velocity).
-//! Each stage lives in its own file and does one physical thing.
+//! and a single-material gas `eos → viscosity → timestep → pdv_predict → accelerate →
+//! flux_calc → pdv_correct → advec_cell → advec_mom → advec_cell → advec_mom →
+//! reset_field`. Each stage lives in the file of its kernels, does one physical
+//! thing, says what it reads and writes, and fills the halos of what it writes.
 
 mod accelerate;
+mod compaction;
+mod longitudinal_speed;
+mod relax_pressures;
+mod reset_field;
+mod tracer_stage;
+mod void_insertion;
 mod advec_cell;
 mod advec_materials;
 mod advec_mom;
@@ -141,79 +150,170 @@ pub struct Params {
     pub viscosity_bulk_sound: bool,
 }
 
-/// The stages a cycle can contain, in cycle order.
+/// Which of a cycle's two remap sweeps (their directions alternate from cycle to
+/// cycle, see [`Params::first_sweep`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Sweep {
+    First,
+    Second,
+}
+
+/// Where in the cycle `void_nodes` runs: after the Lagrangian node update (node
+/// masses of ρ⁰) or after a momentum sweep (node masses of the remapped ρ¹).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Pass {
+    Lagrangian,
+    Remap,
+}
+
+/// The stages a cycle can contain.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Stage {
     Eos,
+    VoidInsertion,
     Viscosity,
+    LongitudinalSpeed,
     Timestep,
+    Strength,
     PdvPredict,
     Hourglass,
     Accelerate,
+    VoidNodes(Pass),
     FluxCalc,
     PdvCorrect,
-    AdvecCell,
-    AdvecMaterials,
-    AdvecMom,
-    ResetField,
-    VoidInsertion,
+    RelaxPressures,
     Compaction,
-    Strength,
+    AdvecCell(Sweep),
+    AdvecMaterials(Sweep),
+    AdvecMom(Sweep),
+    ResetField,
     Tracers,
-    VoidNodes,
 }
 
 impl Stage {
-    pub fn name(self) -> &'static str {
+    /// Every stage's name, in the order of [`Stage::kind`].
+    pub const NAMES: [&'static str; 19] = [
+        "eos",
+        "void_insertion",
+        "viscosity",
+        "longitudinal_speed",
+        "timestep",
+        "strength",
+        "pdv_predict",
+        "hourglass",
+        "accelerate",
+        "void_nodes",
+        "flux_calc",
+        "pdv_correct",
+        "relax_pressures",
+        "compaction",
+        "advec_cell",
+        "advec_materials",
+        "advec_mom",
+        "reset_field",
+        "tracers",
+    ];
+
+    /// The stage's index in [`Stage::NAMES`] (the sweep or pass aside).
+    pub fn kind(self) -> usize {
         match self {
-            Stage::Eos => "eos",
-            Stage::Viscosity => "viscosity",
-            Stage::Timestep => "timestep",
-            Stage::PdvPredict => "pdv_predict",
-            Stage::Hourglass => "hourglass",
-            Stage::Accelerate => "accelerate",
-            Stage::FluxCalc => "flux_calc",
-            Stage::PdvCorrect => "pdv_correct",
-            Stage::AdvecCell => "advec_cell",
-            Stage::AdvecMaterials => "advec_materials",
-            Stage::VoidInsertion => "void_insertion",
-            Stage::Compaction => "compaction",
-            Stage::Strength => "strength",
-            Stage::AdvecMom => "advec_mom",
-            Stage::ResetField => "reset_field",
-            Stage::Tracers => "tracers",
-            Stage::VoidNodes => "void_nodes",
+            Stage::Eos => 0,
+            Stage::VoidInsertion => 1,
+            Stage::Viscosity => 2,
+            Stage::LongitudinalSpeed => 3,
+            Stage::Timestep => 4,
+            Stage::Strength => 5,
+            Stage::PdvPredict => 6,
+            Stage::Hourglass => 7,
+            Stage::Accelerate => 8,
+            Stage::VoidNodes(_) => 9,
+            Stage::FluxCalc => 10,
+            Stage::PdvCorrect => 11,
+            Stage::RelaxPressures => 12,
+            Stage::Compaction => 13,
+            Stage::AdvecCell(_) => 14,
+            Stage::AdvecMaterials(_) => 15,
+            Stage::AdvecMom(_) => 16,
+            Stage::ResetField => 17,
+            Stage::Tracers => 18,
         }
+    }
+
+    pub fn name(self) -> &'static str {
+        Self::NAMES[self.kind()]
     }
 }
 
-/// Stages `accelerate` and `flux_calc`, shared by both Lagrangian steps: node
-/// velocities from the corner forces (with the deviatoric stress `dev` where the
-/// scene has strength), wall conditions and node halos, the face volume fluxes, and
-/// the anti-hourglass work when that stage runs.
-#[allow(clippy::too_many_arguments)]
-fn advance_nodes(
-    g: &Grid,
-    bc: &Boundaries,
-    dt: f64,
-    hourglass: bool,
-    void_mass: f64,
-    dev: Option<(&[f64], &[f64], &[f64])>,
-    s: &mut State,
-    ws: &mut Workspace,
-) {
-    let kh = hourglass.then(|| (&ws.kh_x[..], &ws.kh_y[..]));
-    accelerate::accelerate_deviatoric(g, dt, &s.density0, &s.pressure, &s.viscosity, kh, dev, &s.xvel0, &s.yvel0, &mut s.xvel1, &mut s.yvel1);
-    node_boundaries(g, bc, &mut s.xvel1, &mut s.yvel1);
-    if void_mass > 0.0 {
-        // With the halos of this step's velocities: a void node on the boundary
-        // takes its neighbours' across it.
-        void_nodes(g, void_mass, &s.density0, &mut s.xvel1, &mut s.yvel1, ws);
-        node_boundaries(g, bc, &mut s.xvel1, &mut s.yvel1);
+/// The stages a cycle with these parameters runs, in order: only what the scene
+/// needs. `mats` is the per-material state (several materials or void), `void_nodes`
+/// whether nodes can empty (a node-mass threshold exists).
+pub fn stage_list(params: &Params, mats: Option<&MaterialState>, void_nodes: bool) -> Vec<Stage> {
+    let strength = mats.is_some_and(|m| m.stress.is_some());
+    let viscous = params.viscosity_linear > 0.0 || params.viscosity_quadratic > 0.0;
+    let mut stages = vec![Stage::Eos];
+    if mats.is_some_and(|m| m.min_pressure.iter().any(Option::is_some)) || strength {
+        stages.push(Stage::VoidInsertion);
     }
-    flux_calc::flux_calc(g, dt, &s.xvel0, &s.yvel0, &s.xvel1, &s.yvel1, &mut ws.vol_flux_x, &mut ws.vol_flux_y);
-    if hourglass {
-        hourglass::hourglass_work(g, dt, &ws.kh_x, &ws.kh_y, &s.xvel0, &s.yvel0, &s.xvel1, &s.yvel1, &mut ws.hg_work);
+    // q takes the bulk sound speed (before the longitudinal one replaces it), or
+    // the time step's longitudinal one (after).
+    if viscous && params.viscosity_bulk_sound {
+        stages.push(Stage::Viscosity);
+    }
+    if strength {
+        stages.push(Stage::LongitudinalSpeed);
+    }
+    if viscous && !params.viscosity_bulk_sound {
+        stages.push(Stage::Viscosity);
+    }
+    stages.push(Stage::Timestep);
+    if strength {
+        stages.push(Stage::Strength);
+    }
+    stages.push(Stage::PdvPredict);
+    if params.hourglass > 0.0 {
+        stages.push(Stage::Hourglass);
+    }
+    stages.push(Stage::Accelerate);
+    if void_nodes {
+        stages.push(Stage::VoidNodes(Pass::Lagrangian));
+    }
+    stages.extend([Stage::FluxCalc, Stage::PdvCorrect]);
+    if mats.is_some_and(|m| m.relax_iterations > 0) {
+        stages.push(Stage::RelaxPressures);
+    }
+    if mats.is_some_and(MaterialState::any_porous) {
+        stages.push(Stage::Compaction);
+    }
+    for sweep in [Sweep::First, Sweep::Second] {
+        stages.push(if mats.is_some() { Stage::AdvecMaterials(sweep) } else { Stage::AdvecCell(sweep) });
+        stages.push(Stage::AdvecMom(sweep));
+        if void_nodes {
+            stages.push(Stage::VoidNodes(Pass::Remap));
+        }
+    }
+    stages.push(Stage::ResetField);
+    stages
+}
+
+/// What the stages of one cycle hand on to each other.
+pub(crate) struct CycleContext {
+    /// The cycle ends no later than this model time (s).
+    t_stop: f64,
+    /// Measure the remap's kinetic-energy loss.
+    diagnose: bool,
+    /// The step (s), chosen by stage `timestep`.
+    dt: f64,
+    /// The cell that limited the step.
+    limiting_cell: (isize, isize),
+    /// Directions of the first and the second remap sweep.
+    sweeps: [Direction; 2],
+    /// Node kinetic energy (J/m) before the remap, when diagnosing.
+    ke_before: Option<f64>,
+}
+
+impl CycleContext {
+    fn direction(&self, sweep: Sweep) -> Direction {
+        self.sweeps[sweep as usize]
     }
 }
 
@@ -222,80 +322,6 @@ fn node_boundaries(g: &Grid, bc: &Boundaries, u: &mut [f64], v: &mut [f64]) {
     bc.enforce_walls(g, u, v);
     bc.fill_nodes(g, u, Component::X);
     bc.fill_nodes(g, v, Component::Y);
-}
-
-/// Stage `void_nodes` (module `void_nodes`): nodes below `void_mass` take their
-/// neighbours' velocity; `rho` are the cell densities the node masses come from.
-fn void_nodes(g: &Grid, void_mass: f64, rho: &[f64], u: &mut Vec<f64>, v: &mut Vec<f64>, ws: &mut Workspace) {
-    void_nodes::node_masses(g, rho, &mut ws.node_mass_post);
-    void_nodes::void_node_velocities(g, void_mass, &ws.node_mass_post, u, v, &mut ws.node_u, &mut ws.node_v);
-    std::mem::swap(u, &mut ws.node_u);
-    std::mem::swap(v, &mut ws.node_v);
-}
-
-/// The stages a cycle with these parameters runs: only what the scene needs.
-/// Single-material scenes without void skip all interface work.
-pub fn stage_list(params: &Params, mats: Option<&MaterialState>) -> Vec<Stage> {
-    let mut stages = vec![Stage::Eos];
-    if mats.is_some_and(|m| m.min_pressure.iter().any(Option::is_some) || m.stress.is_some()) {
-        stages.push(Stage::VoidInsertion);
-    }
-    if params.viscosity_linear > 0.0 || params.viscosity_quadratic > 0.0 {
-        stages.push(Stage::Viscosity);
-    }
-    stages.push(Stage::Timestep);
-    if mats.is_some_and(|m| m.stress.is_some()) {
-        stages.push(Stage::Strength);
-    }
-    stages.push(Stage::PdvPredict);
-    if params.hourglass > 0.0 {
-        stages.push(Stage::Hourglass);
-    }
-    let advect = if mats.is_some() { Stage::AdvecMaterials } else { Stage::AdvecCell };
-    stages.push(Stage::Accelerate);
-    if mats.is_some() {
-        stages.push(Stage::VoidNodes);
-    }
-    stages.extend([Stage::FluxCalc, Stage::PdvCorrect]);
-    if mats.is_some_and(MaterialState::any_porous) {
-        stages.push(Stage::Compaction);
-    }
-    stages.extend([advect, Stage::AdvecMom, Stage::ResetField]);
-    stages
-}
-
-/// Raises the sound speeds `c_cell` of a block of cells (from `start` in the row
-/// windows `(vf, rho, c)` of every material) to the longitudinal speed c_L² = c² +
-/// 4G/(3ρ), G from each material's Poisson ratio in `params` (none: no strength);
-/// with several materials the Voigt mean Σ f(ρc² + 4G/3) / Σ fρ. Material by
-/// material, summing in material order (absent ones add 0.0), so the loops vectorise.
-fn longitudinal_speed(params: &[Option<crate::strength::StrengthParams>], (vf, rho, c): (&[&[f64]], &[&[f64]], &[&[f64]]), start: usize, c_cell: &mut [f64]) {
-    let len = c_cell.len();
-    let (mut modulus, mut mass, mut present, mut single) = ([0.0; materials::BLOCK], [0.0; materials::BLOCK], [0u8; materials::BLOCK], [0.0; materials::BLOCK]);
-    // All of one length (no bounds checks) and with selects (no conditional loads),
-    // so that the loops vectorise.
-    let (modulus, mass, present, single) = (&mut modulus[..len], &mut mass[..len], &mut present[..len], &mut single[..len]);
-    for (n, p) in params.iter().enumerate() {
-        let (strong, poisson) = (p.is_some(), p.as_ref().map_or(0.0, |p| p.poisson));
-        let (f, rho, c) = (&vf[n][start..][..len], &rho[n][start..][..len], &c[n][start..][..len]);
-        for i in 0..len {
-            let on = !(f[i] <= materials::F_EPS) & !(rho[i] <= 0.0);
-            let cm = c[i];
-            let shear = if strong { crate::strength::shear_modulus(rho[i] * cm * cm, poisson) } else { 0.0 };
-            modulus[i] += kernel::pick(on, f[i] * (rho[i] * cm * cm + 4.0 * shear / 3.0), 0.0);
-            mass[i] += kernel::pick(on, f[i] * rho[i], 0.0);
-            present[i] += u8::from(on);
-            single[i] = kernel::pick(on, (cm * cm + 4.0 * shear / (3.0 * rho[i])).sqrt(), single[i]);
-        }
-    }
-    for i in 0..len {
-        let longitudinal = match present[i] {
-            0 => 0.0,
-            1 => single[i],
-            _ => (modulus[i] / mass[i]).sqrt(),
-        };
-        c_cell[i] = c_cell[i].max(longitudinal);
-    }
 }
 
 /// The least positive density (kg/m³) of the interior cells; 0 if all are empty.
@@ -361,12 +387,17 @@ pub struct Solver {
     pub params: Params,
     /// Lagrangian tracers, when the scene asks for them (stage `tracers`).
     pub tracers: Option<crate::tracers::Tracers>,
+    /// Not in a checkpoint: rebuilt from the scene (see `checkpoint::read`).
+    #[serde(skip)]
     stages: Vec<Stage>,
+    /// How often each kind of stage ([`Stage::kind`]) has been entered.
+    #[serde(skip)]
+    entered: [u64; Stage::NAMES.len()],
     /// Wall time spent in equation-of-state evaluations and in whole cycles (s),
     /// for the profile of where a cycle's time goes.
     pub eos_seconds: f64,
     /// The per-material level-0 EOS fields are those of the current state (computed
-    /// at the end of the last cycle for the tracers); the next `stage_eos` uses them.
+    /// at the end of the last cycle for the tracers); the next stage `eos` uses them.
     /// Anything that changes the level-0 state from outside must leave it false.
     pub eos_fresh: bool,
     pub cycle_seconds: f64,
@@ -387,7 +418,6 @@ pub struct Solver {
 impl Solver {
     /// Builds the stage list from the parameters and fills all halos.
     pub fn new(mut state: State, eos: Eos, mut materials: Option<MaterialState>, bc: Boundaries, params: Params) -> Self {
-        let stages = stage_list(&params, materials.as_ref());
         let ws = Workspace::new(&state.grid, params.hourglass > 0.0);
         let g = state.grid.clone();
         bc.fill_cells(&g, &mut state.density0);
@@ -404,6 +434,7 @@ impl Solver {
         bc.fill_nodes(&g, &mut state.xvel0, Component::X);
         bc.fill_nodes(&g, &mut state.yvel0, Component::Y);
         let void_node_mass = if materials.is_some() { void_nodes::void_node_mass(&g, least_density(&g, &state.density0)) } else { 0.0 };
+        let stages = stage_list(&params, materials.as_ref(), void_node_mass > 0.0);
         Self {
             state,
             ws,
@@ -419,6 +450,7 @@ impl Solver {
             mass_outflow: 0.0,
             first_dt: None,
             void_node_mass,
+            entered: [0; Stage::NAMES.len()],
         }
     }
 
@@ -442,7 +474,13 @@ impl Solver {
         }
     }
 
-    /// The stages of a cycle, in order.
+    /// Takes the stage list of `fresh`, the same scene's solver built anew (a
+    /// checkpoint holds the state, not the list the scene implies).
+    pub fn restore_stages(&mut self, fresh: &Solver) {
+        self.stages = fresh.stages.clone();
+    }
+
+    /// The stages of a cycle, in the order [`Solver::cycle`] runs them.
     pub fn stages(&self) -> &[Stage] {
         &self.stages
     }
@@ -459,106 +497,76 @@ impl Solver {
     /// evaluate them afresh: the state and the results of the run are unchanged.
     pub fn stable_dt(&mut self) -> (f64, (isize, isize)) {
         self.evaluate_eos();
-        let limit = self.limit_from_derived();
+        for n in 0..self.stages.len() {
+            match self.stages[n] {
+                Stage::Viscosity => self.stage_viscosity(),
+                Stage::LongitudinalSpeed => self.stage_longitudinal_speed(),
+                _ => {}
+            }
+        }
         self.eos_fresh = false;
-        limit
+        self.cfl_limit()
     }
 
-    /// Stages `eos` to `timestep` of a cycle: the derived fields, with void opened
-    /// where a material fails, and the stable step from them.
-    fn timestep_limit(&mut self) -> (f64, (isize, isize)) {
-        self.stage_eos();
-        self.limit_from_derived()
-    }
-
-    /// q, the longitudinal sound speed and the CFL limit, from the level-0 EOS.
-    fn limit_from_derived(&mut self) -> (f64, (isize, isize)) {
-        if self.params.viscosity_bulk_sound {
-            // q with the bulk sound speed, before the time step's longitudinal one.
-            self.stage_viscosity();
-        }
-        if let Some(m) = self.materials.as_ref().filter(|m| m.stress.is_some()) {
-            // With strength the time step takes the longitudinal speed c_L² = c² +
-            // 4G/(3ρ) with each material's own G and ρ from the current state (a
-            // modulus kept from the last stress update could meet the density of a
-            // cell the material has just left); in a mixed cell the Voigt mean of the
-            // longitudinal moduli over the cell's mass, as for c (`partial_pressure`).
-            let g = &self.state.grid;
-            let params = &m.stress.as_ref().expect("strength").params;
-            kernel::par_rows(g, [&mut self.state.soundspeed], (0, g.nx as isize - 1), (0, g.ny as isize - 1), |r, [c_cell]| {
-                let (vf, rho, c) = (r.at_each(&m.vf0, 0), r.at_each(&m.rho0, 0), r.at_each(&m.c, 0));
-                for start in (0..r.n).step_by(materials::BLOCK) {
-                    let len = materials::BLOCK.min(r.n - start);
-                    longitudinal_speed(params, (&vf, &rho, &c), start, &mut c_cell[start..][..len]);
-                }
-            });
-        }
-        if !self.params.viscosity_bulk_sound {
-            self.stage_viscosity();
-        }
-        let s = &self.state;
-        let (p, g) = (&self.params, &s.grid);
-        timestep::cfl_limit(g, p.cfl, p.viscosity_linear, p.viscosity_quadratic, &s.soundspeed, &s.xvel0, &s.yvel0)
-    }
-
-    /// Stage `viscosity`: q from the current state's density, sound speed and node
-    /// velocities, cut where the cell holds void.
-    fn stage_viscosity(&mut self) {
-        let s = &mut self.state;
-        let p = &self.params;
-        let g = &s.grid;
-        if self.stages.contains(&Stage::Viscosity) {
-            viscosity::viscosity(g, p.viscosity_linear, p.viscosity_quadratic, &s.density0, &s.soundspeed, &s.xvel0, &s.yvel0, &mut s.viscosity);
-            if let Some(m) = &self.materials {
-                // No artificial viscosity where the cell holds void (SALEc): a free
-                // surface or a closing gap is not a shock.
-                let nm = m.count();
-                kernel::par_rows(g, [&mut s.viscosity], (0, g.nx as isize - 1), (0, g.ny as isize - 1), |r, [q]| {
-                    let vf = r.at_each(&m.vf0, 0);
-                    for start in (0..r.n).step_by(materials::BLOCK) {
-                        let len = materials::BLOCK.min(r.n - start);
-                        let fsum = materials::fraction_sum(&vf[..nm], start, len);
-                        let q = &mut q[start..][..len];
-                        for i in 0..len {
-                            q[i] = if (1.0 - fsum[i]).max(0.0) > 1e-9 { 0.0 } else { q[i] };
-                        }
-                    }
-                });
+    /// Advances one cycle, not past `t_stop`: runs the stage list. `diagnose` asks
+    /// for the remap's kinetic-energy loss this cycle.
+    pub fn cycle(&mut self, t_stop: f64, diagnose: bool) -> Result<CycleInfo, SolverError> {
+        let t0 = std::time::Instant::now();
+        let odd = self.state.cycle % 2 == 0; // cycle counts from 0: the first cycle is "odd"
+        let first = match (self.params.first_sweep, odd) {
+            (Direction::X, true) | (Direction::Y, false) => Direction::X,
+            _ => Direction::Y,
+        };
+        let second = if first == Direction::X { Direction::Y } else { Direction::X };
+        let mut cx = CycleContext { t_stop, diagnose, dt: 0.0, limiting_cell: (0, 0), sweeps: [first, second], ke_before: None };
+        let mut result = Ok(());
+        for n in 0..self.stages.len() {
+            result = self.run_stage(self.stages[n], &mut cx);
+            if result.is_err() {
+                break;
             }
         }
+        self.cycle_seconds += t0.elapsed().as_secs_f64();
+        result?;
+        let remap_ke_loss = cx.ke_before.map(|k| k - self.totals().kinetic_energy);
+        Ok(CycleInfo { dt: cx.dt, limiting_cell: cx.limiting_cell, remap_ke_loss })
     }
 
-    /// Per-material level-0 EOS (P, c and, when read, T) and the cell's partial
-    /// pressure and sound speed.
-    fn material_eos(&mut self) {
-        let t0 = std::time::Instant::now();
-        let s = &mut self.state;
-        if let Some(m) = self.materials.as_mut() {
-            m.eos(&s.grid, &mut s.pressure, &mut s.soundspeed);
-        }
-        self.eos_seconds += t0.elapsed().as_secs_f64();
-    }
-
-    fn stage_eos(&mut self) {
-        if self.materials.is_some() && !std::mem::take(&mut self.eos_fresh) {
-            self.material_eos();
-        }
-        let t0 = std::time::Instant::now();
-        let s = &mut self.state;
-        match self.materials.as_mut() {
-            None => eos_update::eos_update(&s.grid, &self.eos, &s.density0, &s.energy0, &mut s.pressure, &mut s.soundspeed),
-            Some(m) => {
-                if self.stages.contains(&Stage::VoidInsertion) && m.insert_void(&s.grid) > 0 {
-                    m.cell_pressure(&s.grid, false, &mut s.pressure, &mut s.soundspeed);
-                    for a in m.vf0.iter_mut().chain(m.rho0.iter_mut()) {
-                        self.bc.fill_cells(&s.grid, a);
-                    }
+    /// Runs one stage of the cycle: the only way into a stage.
+    fn run_stage(&mut self, stage: Stage, cx: &mut CycleContext) -> Result<(), SolverError> {
+        self.entered[stage.kind()] += 1;
+        match stage {
+            Stage::Eos => self.stage_eos(),
+            Stage::VoidInsertion => self.stage_void_insertion(),
+            Stage::Viscosity => self.stage_viscosity(),
+            Stage::LongitudinalSpeed => self.stage_longitudinal_speed(),
+            Stage::Timestep => return self.stage_timestep(cx),
+            Stage::Strength => self.stage_strength(cx),
+            Stage::PdvPredict => self.stage_pdv_predict(cx),
+            Stage::Hourglass => self.stage_hourglass(),
+            Stage::Accelerate => self.stage_accelerate(cx),
+            Stage::VoidNodes(pass) => self.stage_void_nodes(pass),
+            Stage::FluxCalc => self.stage_flux_calc(cx),
+            Stage::PdvCorrect => self.stage_pdv_correct(cx),
+            Stage::RelaxPressures => self.stage_relax_pressures(),
+            Stage::Compaction => self.stage_compaction(),
+            Stage::AdvecCell(sweep) | Stage::AdvecMaterials(sweep) => {
+                if sweep == Sweep::First && cx.diagnose {
+                    let s = &self.state;
+                    cx.ke_before = Some(diagnostics::node_totals(&s.grid, &s.density0, &s.xvel1, &s.yvel1).2);
                 }
+                self.stage_advec_cells(cx.direction(sweep), sweep == Sweep::First);
             }
+            Stage::AdvecMom(sweep) => self.stage_advec_mom(cx.direction(sweep)),
+            Stage::ResetField => self.stage_reset_field(cx),
+            Stage::Tracers => self.stage_tracers(cx),
         }
-        self.bc.fill_cells(&s.grid, &mut s.pressure);
-        self.bc.fill_cells(&s.grid, &mut s.soundspeed);
-        self.eos_seconds += t0.elapsed().as_secs_f64();
+        Ok(())
+    }
+
+    /// How often each stage (by name) has been entered since the solver was built.
+    pub fn stage_entries(&self) -> impl Iterator<Item = (&'static str, u64)> + '_ {
+        Stage::NAMES.iter().copied().zip(self.entered.iter().copied())
     }
 
     /// Chooses Δt: CFL limit, growth cap, dt_max, and the clip to `t_stop`.
@@ -584,85 +592,6 @@ impl Solver {
         self.first_dt.map_or(self.params.dt_min, |d| self.params.dt_min.max(self.params.dt_min_relative * d))
     }
 
-    /// Advances one cycle, not past `t_stop`. `diagnose` asks for the remap's
-    /// kinetic-energy loss this cycle.
-    pub fn cycle(&mut self, t_stop: f64, diagnose: bool) -> Result<CycleInfo, SolverError> {
-        let t0 = std::time::Instant::now();
-        let result = self.cycle_inner(t_stop, diagnose);
-        self.cycle_seconds += t0.elapsed().as_secs_f64();
-        result
-    }
-
-    fn cycle_inner(&mut self, t_stop: f64, diagnose: bool) -> Result<CycleInfo, SolverError> {
-        let (limit, cell) = self.timestep_limit();
-        if !limit.is_finite() && limit != f64::INFINITY || limit.is_nan() {
-            return Err(SolverError::NonFinite { cell, time: self.state.time, cycle: self.state.cycle });
-        }
-        let dt = self.choose_dt(limit, t_stop);
-        if !dt.is_finite() {
-            return Err(SolverError::NonFinite { cell, time: self.state.time, cycle: self.state.cycle });
-        }
-        if self.first_dt.is_none() {
-            // The reference of the relative floor: the first step, unclipped by t_stop.
-            self.first_dt = Some(self.choose_dt(limit, f64::INFINITY));
-        }
-        let floor = self.dt_floor();
-        if dt < floor && dt < t_stop - self.state.time {
-            return Err(SolverError::TimestepCollapse { dt, floor, first_dt: self.first_dt, cell, time: self.state.time, cycle: self.state.cycle });
-        }
-        if let Some(m) = self.materials.as_mut() {
-            if let Some(mut st) = m.stress.take() {
-                let g = self.state.grid.clone();
-                st.update(&g, dt, m, &self.state.xvel0, &self.state.yvel0);
-                // Damage and plastic strain too: the update writes interior cells
-                // into scratch arrays, whose ghost cells hold whatever field they
-                // held before, and the remap reads the ghosts as inflow donors.
-                for a in st.fields_mut() {
-                    self.bc.fill_cells(&g, a);
-                }
-                m.stress = Some(st);
-            }
-        }
-        if self.materials.is_some() {
-            self.lagrangian_step_materials(dt);
-        } else {
-            self.lagrangian_step(dt);
-        }
-        let ke_before = diagnose.then(|| {
-            let s = &self.state;
-            diagnostics::node_totals(&s.grid, &s.density0, &s.xvel1, &s.yvel1).2
-        });
-        self.remap();
-        self.reset_field(dt);
-        self.move_tracers(dt);
-        let remap_ke_loss = ke_before.map(|k| k - self.totals().kinetic_energy);
-        Ok(CycleInfo { dt, limiting_cell: cell, remap_ke_loss })
-    }
-
-    /// Stage `tracers`: after the remap, with the step's node velocities and fluxes.
-    /// The tracers observe the state the next cycle starts from, so the level-0
-    /// EOS that cycle would begin with is computed here instead (`eos_fresh`), once.
-    fn move_tracers(&mut self, dt: f64) {
-        let Some(mut t) = self.tracers.take() else { return };
-        if self.materials.is_some() {
-            // The EOS reads no tracer and the move no pressure: the EOS can come
-            // first, and each tracer then moves and observes in one pass.
-            self.material_eos();
-            self.eos_fresh = true;
-        }
-        if t.record_viscosity {
-            // The q of the state the tracers observe (the next cycle's, before its
-            // longitudinal sound speed): the same formula as stage `viscosity`.
-            let (s, p) = (&self.state, &self.params);
-            viscosity::viscosity(&s.grid, p.viscosity_linear, p.viscosity_quadratic, &s.density0, &s.soundspeed, &s.xvel0, &s.yvel0, &mut self.ws.cell_b);
-        }
-        if let (Some(flow), Some(m)) = (self.tracer_flow(dt), self.materials.as_ref()) {
-            let q = t.record_viscosity.then_some(&self.ws.cell_b[..]);
-            t.advance_cached(&self.state.grid, &flow, m, self.state.time, &self.state.pressure, q);
-        }
-        self.tracers = Some(t);
-    }
-
     /// What the cycle just completed (of step `dt`) leaves for moving tracers: the
     /// old node velocities (level 1 after the swap), the new ones, and the remap's
     /// face fluxes in total and per material. None without per-material state.
@@ -681,174 +610,6 @@ impl Solver {
             dt,
             periodic: [self.bc.x_low == crate::config::BoundaryKind::Periodic, self.bc.y_low == crate::config::BoundaryKind::Periodic],
         })
-    }
-
-    fn lagrangian_step(&mut self, dt: f64) {
-        let p = self.params.clone();
-        let hourglass = self.stages.contains(&Stage::Hourglass);
-        let s = &mut self.state;
-        let g = s.grid.clone();
-        let bc = self.bc;
-        let ws = &mut self.ws;
-
-        pdv::pdv_predict(&g, dt, &s.density0, &s.energy0, &s.pressure, &s.viscosity, &s.xvel0, &s.yvel0, &mut s.density1, &mut s.energy1);
-        let t_eos = std::time::Instant::now();
-        eos_update::eos_update(&g, &self.eos, &s.density1, &s.energy1, &mut s.pressure, &mut s.soundspeed);
-        self.eos_seconds += t_eos.elapsed().as_secs_f64();
-        bc.fill_cells(&g, &mut s.pressure);
-        bc.fill_cells(&g, &mut s.viscosity);
-        if hourglass {
-            bc.fill_cells(&g, &mut s.soundspeed);
-            hourglass::hourglass_modes(&g, p.hourglass, &s.density0, &s.soundspeed, &s.xvel0, &s.yvel0, &mut ws.kh_x, &mut ws.kh_y);
-        }
-        advance_nodes(&g, &bc, dt, hourglass, 0.0, None, s, ws);
-        let work = hourglass.then_some(&ws.hg_work[..]);
-        pdv::pdv_correct(&g, &s.density0, &s.energy0, &s.pressure, &s.viscosity, &ws.vol_flux_x, &ws.vol_flux_y, work, &mut s.density1, &mut s.energy1);
-        bc.fill_cells(&g, &mut s.density1);
-        bc.fill_cells(&g, &mut s.energy1);
-    }
-
-    /// The Lagrangian step with per-material closure (`materials.rs`): the predictor
-    /// and corrector volume changes go to the materials, whose own pressures give the
-    /// cell's partial pressure for the forces.
-    fn lagrangian_step_materials(&mut self, dt: f64) {
-        let p = self.params.clone();
-        let hourglass = self.stages.contains(&Stage::Hourglass);
-        let s = &mut self.state;
-        let g = s.grid.clone();
-        let bc = self.bc;
-        let ws = &mut self.ws;
-        let mats = self.materials.as_mut().expect("multi-material step");
-        let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
-
-        // Predictor: half-step volume change from u⁰.
-        {
-            let (u, v) = (&s.xvel0, &s.yvel0);
-            pdv::predicted_volume_changes(&g, dt, u, v, &mut ws.cell_a);
-        }
-        mats.mixed_pdv(&g, &ws.cell_a, &s.viscosity, None, &s.density0, &s.pressure);
-        let t_eos = std::time::Instant::now();
-        mats.eos_level1(&g);
-        self.eos_seconds += t_eos.elapsed().as_secs_f64();
-        mats.cell_pressure(&g, true, &mut s.pressure, &mut s.soundspeed);
-        bc.fill_cells(&g, &mut s.pressure);
-        bc.fill_cells(&g, &mut s.viscosity);
-        bc.fill_cells(&g, &mut s.soundspeed);
-        if hourglass {
-            hourglass::hourglass_modes(&g, p.hourglass, &s.density0, &s.soundspeed, &s.xvel0, &s.yvel0, &mut ws.kh_x, &mut ws.kh_y);
-        }
-        let dev = mats.stress.as_ref().map(|t| (&t.sxx[..], &t.syy[..], &t.sxy[..]));
-        advance_nodes(&g, &bc, dt, hourglass, self.void_node_mass, dev, s, ws);
-        if let Some(t) = mats.stress.as_ref() {
-            t.work(&g, dt, &s.xvel0, &s.yvel0, &s.xvel1, &s.yvel1, &mut ws.heat);
-            if hourglass {
-                let hg = &ws.hg_work;
-                kernel::par_update(&g, &mut ws.heat, all.0, all.1, |k, w| w + hg[k]);
-            }
-        }
-        {
-            let (fx, fy) = (&ws.vol_flux_x, &ws.vol_flux_y);
-            pdv::flux_volume_changes(&g, fx, fy, &mut ws.cell_a);
-        }
-        let work = if mats.stress.is_some() { Some(&ws.heat[..]) } else { hourglass.then_some(&ws.hg_work[..]) };
-        mats.mixed_pdv(&g, &ws.cell_a, &s.viscosity, work, &s.density0, &s.pressure);
-        if mats.relax_iterations > 0 {
-            mats.eos_level1(&g);
-            mats.relax_pressures(&g);
-        }
-        if mats.any_porous() {
-            mats.compaction(&g);
-        }
-        mats.means_level1(&g, &mut s.density1, &mut s.energy1);
-        for a in mats.vf1.iter_mut().chain(mats.rho1.iter_mut()).chain(mats.e1.iter_mut()) {
-            bc.fill_cells(&g, a);
-        }
-        for a in mats.alpha1.iter_mut().chain(mats.epsv1.iter_mut()).filter(|a| !a.is_empty()) {
-            bc.fill_cells(&g, a);
-        }
-        bc.fill_cells(&g, &mut s.density1);
-        bc.fill_cells(&g, &mut s.energy1);
-    }
-
-    fn remap(&mut self) {
-        let odd = self.state.cycle % 2 == 0; // cycle counts from 0: the first cycle is "odd"
-        let first = match (self.params.first_sweep, odd) {
-            (Direction::X, true) | (Direction::Y, false) => Direction::X,
-            _ => Direction::Y,
-        };
-        let second = if first == Direction::X { Direction::Y } else { Direction::X };
-        for (dir, is_first) in [(first, true), (second, false)] {
-            self.sweep(dir, is_first);
-        }
-    }
-
-    fn sweep(&mut self, dir: Direction, first: bool) {
-        let s = &mut self.state;
-        let g = s.grid.clone();
-        match self.materials.as_mut() {
-            None => advec_cell::advec_cell(&g, dir, first, &mut s.density1, &mut s.energy1, &mut self.ws),
-            Some(m) => {
-                advec_materials::advec_materials(&g, dir, first, m, &mut self.ws, &mut s.density1, &mut s.energy1);
-                for a in m.vf1.iter_mut().chain(m.rho1.iter_mut()).chain(m.e1.iter_mut()) {
-                    self.bc.fill_cells(&g, a);
-                }
-                for a in m.alpha1.iter_mut().chain(m.epsv1.iter_mut()).filter(|a| !a.is_empty()) {
-                    self.bc.fill_cells(&g, a);
-                }
-                if let Some(t) = m.stress.as_mut() {
-                    t.advect(&g, dir.offset(&g), &self.ws.mass_flux, &s.density1, &self.ws.post_vol);
-                    for a in t.fields_mut() {
-                        self.bc.fill_cells(&g, a);
-                    }
-                }
-            }
-        }
-        self.mass_outflow += diagnostics::boundary_mass_outflow(&g, dir, &self.ws.mass_flux);
-        self.bc.fill_cells(&g, &mut s.density1);
-        self.bc.fill_cells(&g, &mut s.energy1);
-        let ke_fix = match (self.params.remap_ke_fix, self.materials.is_some()) {
-            (false, _) => advec_mom::KeFix::Off,
-            (true, false) => advec_mom::KeFix::Heat,
-            (true, true) => advec_mom::KeFix::HeatAndRecord,
-        };
-        advec_mom::advec_mom(&g, dir, ke_fix, self.void_node_mass, &s.density1, &mut s.energy1, &mut s.xvel1, &mut s.yvel1, &mut self.ws);
-        if self.void_node_mass > 0.0 {
-            node_boundaries(&g, &self.bc, &mut s.xvel1, &mut s.yvel1);
-            void_nodes(&g, self.void_node_mass, &s.density1, &mut s.xvel1, &mut s.yvel1, &mut self.ws);
-        }
-        if self.params.remap_ke_fix {
-            if let Some(m) = self.materials.as_mut() {
-                // The same specific heat for every material of the cell.
-                let heat = &self.ws.heat;
-                for (e, vf) in m.e1.iter_mut().zip(&m.vf1) {
-                    kernel::par_rows(&g, [e], (0, g.nx as isize - 1), (0, g.ny as isize - 1), |r, [e]| {
-                        let (vf, heat) = (r.at(vf, 0), r.at(heat, 0));
-                        for c in 0..r.n {
-                            e[c] = if vf[c] > 0.0 { e[c] + heat[c] } else { e[c] };
-                        }
-                    });
-                    self.bc.fill_cells(&g, e);
-                }
-            }
-            self.bc.fill_cells(&g, &mut s.energy1);
-        }
-        self.bc.enforce_walls(&g, &mut s.xvel1, &mut s.yvel1);
-        self.bc.fill_nodes(&g, &mut s.xvel1, Component::X);
-        self.bc.fill_nodes(&g, &mut s.yvel1, Component::Y);
-    }
-
-    fn reset_field(&mut self, dt: f64) {
-        if let Some(m) = self.materials.as_mut() {
-            m.reset();
-        }
-        let s = &mut self.state;
-        std::mem::swap(&mut s.density0, &mut s.density1);
-        std::mem::swap(&mut s.energy0, &mut s.energy1);
-        std::mem::swap(&mut s.xvel0, &mut s.xvel1);
-        std::mem::swap(&mut s.yvel0, &mut s.yvel1);
-        s.time += dt;
-        s.dt = dt;
-        s.cycle += 1;
     }
 
     /// Runs cycles until model time `t_end` (diagnostics off); returns cycles run.

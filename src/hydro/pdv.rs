@@ -87,3 +87,67 @@ pub fn flux_volume_changes(g: &Grid, vol_flux_x: &[f64], vol_flux_y: &[f64], out
         }
     });
 }
+
+impl super::Solver {
+    /// Stage `pdv_predict`: the half-step state and its EOS, whose pressure the
+    /// forces take. Reads ρ⁰, e⁰, P, q, u⁰ (per material the level-0 state). Writes
+    /// the predicted ρ¹, e¹ (per material f¹, ρ¹, e¹, P, c) and the cell's P and c
+    /// with their halos.
+    pub(super) fn stage_pdv_predict(&mut self, cx: &super::CycleContext) {
+        use super::eos_update::eos_update;
+        let (s, ws, bc) = (&mut self.state, &mut self.ws, &self.bc);
+        let g = &s.grid;
+        let t_eos;
+        match self.materials.as_mut() {
+            None => {
+                pdv_predict(g, cx.dt, &s.density0, &s.energy0, &s.pressure, &s.viscosity, &s.xvel0, &s.yvel0, &mut s.density1, &mut s.energy1);
+                t_eos = std::time::Instant::now();
+                eos_update(g, &self.eos, &s.density1, &s.energy1, &mut s.pressure, &mut s.soundspeed);
+            }
+            Some(mats) => {
+                predicted_volume_changes(g, cx.dt, &s.xvel0, &s.yvel0, &mut ws.cell_a);
+                mats.mixed_pdv(g, &ws.cell_a, &s.viscosity, None, &s.density0, &s.pressure);
+                t_eos = std::time::Instant::now();
+                mats.eos_level1(g);
+                mats.cell_pressure(g, true, &mut s.pressure, &mut s.soundspeed);
+            }
+        }
+        self.eos_seconds += t_eos.elapsed().as_secs_f64();
+        bc.fill_cells(g, &mut s.pressure);
+        bc.fill_cells(g, &mut s.soundspeed);
+    }
+
+    /// Stage `pdv_correct`: the Lagrangian energy and density update with the face
+    /// volume fluxes, heated by the stress power and the anti-hourglass work where
+    /// they run. Reads ρ⁰, e⁰, P, q, the fluxes, u⁰ and u¹ (per material the level-0
+    /// state, the stress). Writes ρ¹, e¹ (per material f¹, ρ¹, e¹) with their halos.
+    pub(super) fn stage_pdv_correct(&mut self, cx: &super::CycleContext) {
+        let (s, ws, bc) = (&mut self.state, &mut self.ws, &self.bc);
+        let g = &s.grid;
+        let hourglass = self.params.hourglass > 0.0;
+        if hourglass {
+            super::hourglass::hourglass_work(g, cx.dt, &ws.kh_x, &ws.kh_y, &s.xvel0, &s.yvel0, &s.xvel1, &s.yvel1, &mut ws.hg_work);
+        }
+        match self.materials.as_mut() {
+            None => {
+                let work = hourglass.then_some(&ws.hg_work[..]);
+                pdv_correct(g, &s.density0, &s.energy0, &s.pressure, &s.viscosity, &ws.vol_flux_x, &ws.vol_flux_y, work, &mut s.density1, &mut s.energy1);
+            }
+            Some(mats) => {
+                if let Some(t) = mats.stress.as_ref() {
+                    t.work(g, cx.dt, &s.xvel0, &s.yvel0, &s.xvel1, &s.yvel1, &mut ws.heat);
+                    if hourglass {
+                        let hg = &ws.hg_work;
+                        super::kernel::par_update(g, &mut ws.heat, (0, g.nx as isize - 1), (0, g.ny as isize - 1), |k, w| w + hg[k]);
+                    }
+                }
+                flux_volume_changes(g, &ws.vol_flux_x, &ws.vol_flux_y, &mut ws.cell_a);
+                let work = if mats.stress.is_some() { Some(&ws.heat[..]) } else { hourglass.then_some(&ws.hg_work[..]) };
+                mats.mixed_pdv(g, &ws.cell_a, &s.viscosity, work, &s.density0, &s.pressure);
+                mats.finish_level1(g, bc, &mut s.density1, &mut s.energy1);
+            }
+        }
+        bc.fill_cells(g, &mut s.density1);
+        bc.fill_cells(g, &mut s.energy1);
+    }
+}

@@ -230,3 +230,21 @@ mod tests {
         }
     }
 }
+
+impl super::Solver {
+    /// Stage `strength`. Reads u⁰ and the materials' level-0 state. Writes the
+    /// deviatoric stress, damage and plastic strain with their halos.
+    pub(super) fn stage_strength(&mut self, cx: &super::CycleContext) {
+        let m = self.materials.as_mut().expect("strength runs with per-material state");
+        let mut st = m.stress.take().expect("strength");
+        let g = &self.state.grid;
+        st.update(g, cx.dt, m, &self.state.xvel0, &self.state.yvel0);
+        // Damage and plastic strain too: the update writes interior cells into
+        // scratch arrays, whose ghost cells hold whatever field they held before,
+        // and the remap reads the ghosts as inflow donors.
+        for a in st.fields_mut() {
+            self.bc.fill_cells(g, a);
+        }
+        m.stress = Some(st);
+    }
+}

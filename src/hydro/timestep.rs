@@ -77,3 +77,37 @@ pub fn cfl_limit(g: &Grid, cfl: f64, c1: f64, c2: f64, c: &[f64], u: &[f64], v: 
         );
     best
 }
+
+impl super::Solver {
+    /// The CFL limit of the derived fields (c, u⁰) and its cell.
+    pub(super) fn cfl_limit(&self) -> (f64, (isize, isize)) {
+        let (s, p) = (&self.state, &self.params);
+        cfl_limit(&s.grid, p.cfl, p.viscosity_linear, p.viscosity_quadratic, &s.soundspeed, &s.xvel0, &s.yvel0)
+    }
+
+    /// Stage `timestep`. Reads c and u⁰. Chooses the step (CFL limit, growth cap,
+    /// dt_max, the clip to the cycle's end) into the cycle context; a non-finite
+    /// state or a step below the floor stops the cycle here, before anything moved.
+    pub(super) fn stage_timestep(&mut self, cx: &mut super::CycleContext) -> Result<(), super::SolverError> {
+        use super::SolverError;
+        let (limit, cell) = self.cfl_limit();
+        let (time, cycle) = (self.state.time, self.state.cycle);
+        if !limit.is_finite() && limit != f64::INFINITY || limit.is_nan() {
+            return Err(SolverError::NonFinite { cell, time, cycle });
+        }
+        let dt = self.choose_dt(limit, cx.t_stop);
+        if !dt.is_finite() {
+            return Err(SolverError::NonFinite { cell, time, cycle });
+        }
+        if self.first_dt.is_none() {
+            // The reference of the relative floor: the first step, unclipped by t_stop.
+            self.first_dt = Some(self.choose_dt(limit, f64::INFINITY));
+        }
+        let floor = self.dt_floor();
+        if dt < floor && dt < cx.t_stop - time {
+            return Err(SolverError::TimestepCollapse { dt, floor, first_dt: self.first_dt, cell, time, cycle });
+        }
+        (cx.dt, cx.limiting_cell) = (dt, cell);
+        Ok(())
+    }
+}

@@ -26,3 +26,32 @@ pub fn viscosity(g: &Grid, c1: f64, c2: f64, rho: &[f64], c: &[f64], u: &[f64], 
         }
     });
 }
+
+impl super::Solver {
+    /// Stage `viscosity`. Reads ρ⁰, c, u⁰ (and f⁰ of the materials). Writes q with
+    /// its halos, cut where the cell holds void.
+    pub(super) fn stage_viscosity(&mut self) {
+        use super::{kernel, materials};
+        let s = &mut self.state;
+        let p = &self.params;
+        let g = &s.grid;
+        viscosity(g, p.viscosity_linear, p.viscosity_quadratic, &s.density0, &s.soundspeed, &s.xvel0, &s.yvel0, &mut s.viscosity);
+        if let Some(m) = &self.materials {
+            // No artificial viscosity where the cell holds void (SALEc): a free
+            // surface or a closing gap is not a shock.
+            let nm = m.count();
+            kernel::par_rows(g, [&mut s.viscosity], (0, g.nx as isize - 1), (0, g.ny as isize - 1), |r, [q]| {
+                let vf = r.at_each(&m.vf0, 0);
+                for start in (0..r.n).step_by(materials::BLOCK) {
+                    let len = materials::BLOCK.min(r.n - start);
+                    let fsum = materials::fraction_sum(&vf[..nm], start, len);
+                    let q = &mut q[start..][..len];
+                    for i in 0..len {
+                        q[i] = if (1.0 - fsum[i]).max(0.0) > 1e-9 { 0.0 } else { q[i] };
+                    }
+                }
+            });
+        }
+        self.bc.fill_cells(&s.grid, &mut s.viscosity);
+    }
+}

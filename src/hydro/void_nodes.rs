@@ -137,3 +137,22 @@ mod tests {
         assert!((m / 1e-14 - 1.0).abs() < 1e-15, "{m}");
     }
 }
+
+impl super::Solver {
+    /// Stage `void_nodes`. Reads the cell densities (ρ⁰ after the Lagrangian step,
+    /// the remapped ρ¹ after a momentum sweep) and u¹. Writes u¹ of the void nodes,
+    /// with the wall conditions and the halos.
+    pub(super) fn stage_void_nodes(&mut self, pass: super::Pass) {
+        let s = &mut self.state;
+        let rho = match pass {
+            super::Pass::Lagrangian => &s.density0,
+            super::Pass::Remap => &s.density1,
+        };
+        let (g, ws, m_void) = (&s.grid, &mut self.ws, self.void_node_mass);
+        node_masses(g, rho, &mut ws.node_mass_post);
+        void_node_velocities(g, m_void, &ws.node_mass_post, &s.xvel1, &s.yvel1, &mut ws.node_u, &mut ws.node_v);
+        std::mem::swap(&mut s.xvel1, &mut ws.node_u);
+        std::mem::swap(&mut s.yvel1, &mut ws.node_v);
+        super::node_boundaries(g, &self.bc, &mut s.xvel1, &mut s.yvel1);
+    }
+}
