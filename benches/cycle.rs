@@ -17,7 +17,8 @@
 //! cell-updates/s ("elem/s").
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use mesoshock::config::{Scene, load_scene};
+use mesoshock::config::Scene;
+use mesoshock::scenes::load_scene;
 use mesoshock::hydro::Solver;
 use mesoshock::hydro::kernel::with_active_workers;
 use mesoshock::setup;

@@ -4,7 +4,7 @@
 //! Run: `cargo bench --bench eos`.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use mesoshock::config::parse_scene;
+use mesoshock::scenes::parse_scene;
 use mesoshock::eos::library::load;
 use mesoshock::setup;
 use rand::{RngExt, SeedableRng};

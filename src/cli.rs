@@ -1,7 +1,8 @@
 //! The command line: `mesoshock run | check | setup | eos | hugoniot | analyze | sweep | study | fit | equilibrate | plot`. Errors go to stderr with context;
 //! exit codes are in [`crate::error`].
 
-use crate::config::{Scene, load_scene};
+use crate::config::Scene;
+use crate::scenes::load_scene;
 use crate::error::*;
 use crate::run::{CheckpointOptions, RunOptions, install_signal_handlers, run_checkpointed};
 use crate::setup;

@@ -1,6 +1,7 @@
 //! mesoshock: a 2D plane-strain Eulerian shock hydrocode of the SALE lineage.
 //!
-//! A *scene* (TOML, SI units) is validated into a typed [`config::Scene`], turned by
+//! A *scene* (TOML, SI units) is read into a typed [`config::Scene`] (a problem
+//! generator's schema, such as a planar impact, is first expanded by [`scenes`]), turned by
 //! [`setup`] into an initial [`state::State`] on a fixed grid, and advanced by the
 //! [`hydro::Solver`], whose cycle is a short list of named stages (CloverLeaf style),
 //! each in its own file under `hydro/`. Writers in [`output`] observe the run.
@@ -18,6 +19,7 @@ pub mod output;
 pub mod plot;
 pub mod porosity;
 pub mod run;
+pub mod scenes;
 pub mod setup;
 pub mod state;
 pub mod strength;

@@ -191,7 +191,7 @@ fn material_fields(s: &Solver) -> Vec<(String, &'static str, Vec<f64>, Option<St
 /// | `end_time`, `end_time_auto` | the scene's end time (s), and 1 if it was estimated (`time.end = "auto"`) |
 /// | `plates` | the plate names in order along +x (flyer, cover, sample, buffer), an array of strings |
 /// | `plate_x_<name>` | each plate's extent along x, [x_lo, x_hi] (m) |
-fn impact_attrs(scene: &Scene, m: &crate::config::planar_impact::Mesoscale) -> Vec<(String, hdf5_pure::AttrValue)> {
+fn impact_attrs(scene: &Scene, m: &crate::config::Mesoscale) -> Vec<(String, hdf5_pure::AttrValue)> {
     use hdf5_pure::AttrValue::{F64, F64Array, I64, VarLenString, VarLenStringArray};
     let table = |material: &str| {
         scene.materials.iter().find(|s| s.name == material).map_or(String::new(), |s| match &s.eos {

@@ -300,7 +300,7 @@ pub fn main(a: SweepArgs) -> i32 {
     };
     // Check every point's scene before running any, so a bad override fails at once.
     for p in &sweep.points {
-        if let Err(e) = crate::config::load_scene(&sweep.scene, &p.sets(&sweep.base_set)) {
+        if let Err(e) = crate::scenes::load_scene(&sweep.scene, &p.sets(&sweep.base_set)) {
             eprintln!("error: point {}: {e}", p.name);
             return EXIT_INPUT;
         }

@@ -9,7 +9,7 @@
 //! Case counts: `PROPTEST_CASES` (default 256 per property; the whole file runs in
 //! about 5 s in release on 2 cores).
 
-use mesoshock::config::parse_scene;
+use mesoshock::scenes::parse_scene;
 use mesoshock::eos::formats::{antab, ours, sesame};
 use mesoshock::eos::table::{TableData, TableEos};
 use proptest::prelude::*;

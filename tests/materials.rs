@@ -4,7 +4,7 @@
 #[path = "support/riemann.rs"]
 mod riemann;
 
-use mesoshock::config::parse_scene;
+use mesoshock::scenes::parse_scene;
 use mesoshock::eos::EquationOfState;
 use mesoshock::hydro::Solver;
 use mesoshock::setup;

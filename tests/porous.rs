@@ -2,7 +2,7 @@
 //! against `mesoshock hugoniot`, energy bookkeeping, elastic precursors and the HEL,
 //! and a strong disk in a weak porous matrix.
 
-use mesoshock::config::parse_scene;
+use mesoshock::scenes::parse_scene;
 use mesoshock::hydro::Solver;
 use mesoshock::setup;
 use std::process::Command;

@@ -1,6 +1,6 @@
 //! Conservation, symmetry and determinism of the hydro core.
 
-use mesoshock::config::parse_scene;
+use mesoshock::scenes::parse_scene;
 use mesoshock::hydro::Solver;
 use mesoshock::setup;
 

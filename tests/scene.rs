@@ -2,7 +2,8 @@
 //! at the requested abundance), the `--set` keys a study sweeps, and the `check`,
 //! `setup --png` and PNG snapshot paths of the binary.
 
-use mesoshock::config::{EosSpec, Mesoscale, Scene, load_scene};
+use mesoshock::config::{EosSpec, Mesoscale, Scene};
+use mesoshock::scenes::load_scene;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 

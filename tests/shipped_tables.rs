@@ -6,7 +6,8 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use mesoshock::config::{EosSpec, load_scene};
+use mesoshock::config::EosSpec;
+use mesoshock::scenes::load_scene;
 use mesoshock::eos::formats::read_table;
 use mesoshock::eos::library::{self, ShippedFormat};
 

@@ -6,7 +6,7 @@
 //! itself is tested on states broken on purpose, and the outflow count on a flow
 //! leaving a box.
 
-use mesoshock::config::parse_scene;
+use mesoshock::scenes::parse_scene;
 use mesoshock::study::stability::{self, Case, Floors, Size};
 use std::process::Command;
 

@@ -2,7 +2,7 @@
 //! material-flux method keeps tracers in their own material through the shock
 //! compaction of a porous matrix around chondrules (docs/method.md §4).
 
-use mesoshock::config::parse_scene;
+use mesoshock::scenes::parse_scene;
 use mesoshock::hydro::Solver;
 use mesoshock::setup;
 use mesoshock::tracers::{Motion, Tracers};
@@ -172,7 +172,7 @@ fn run_file_holds_tracer_table_histories_and_peaks() {
 #[ignore]
 fn reference_scene_tracer_fidelity() {
     let cppr: f64 = std::env::var("CPPR").ok().and_then(|s| s.parse().ok()).unwrap_or(10.0);
-    let (scene, _) = mesoshock::config::load_scene(std::path::Path::new("configs/reference.toml"), &[format!("resolution.cppr={cppr}")]).unwrap();
+    let (scene, _) = mesoshock::scenes::load_scene(std::path::Path::new("configs/reference.toml"), &[format!("resolution.cppr={cppr}")]).unwrap();
     let mut s = setup::solver(&scene);
     let g = s.state.grid.clone();
     assert_eq!(s.tracers.as_ref().unwrap().motion, Motion::Material);

@@ -1,7 +1,7 @@
 //! Verification against exact solutions: cylindrical Noh, cylindrical Sedov and a
 //! Mie–Grüneisen flyer-plate impact; plus conservation in a closed box.
 
-use mesoshock::config::load_scene;
+use mesoshock::scenes::load_scene;
 use mesoshock::hydro::Solver;
 use mesoshock::setup;
 use std::path::PathBuf;
@@ -145,7 +145,7 @@ material = "gas"
 density = 1.0
 pressure = 1.0
 "#;
-    let scene = mesoshock::config::parse_scene(text, "piston.toml", &[]).unwrap();
+    let scene = mesoshock::scenes::parse_scene(text, "piston.toml", &[]).unwrap();
     let mut s = setup::solver(&scene);
     s.run_until(1.0).unwrap();
     let g = s.state.grid.clone();

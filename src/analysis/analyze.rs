@@ -7,7 +7,7 @@
 //!   periodic with the grid's y extent), exceeds `--min-displacement` (default: one
 //!   cell width Δx). The final values use the shocked sample tracers at the last
 //!   history sample, which the automatic end time puts after the flyer's release
-//!   has crossed the sample (`config/planar_impact.rs`).
+//!   has crossed the sample (`scenes/planar_impact.rs`).
 //! * **Means**: volume-weighted over the selected tracers with each tracer's final
 //!   volume V_f (`/tracers/volume`): m = Σ V_f x / Σ V_f. **1σ** is the weighted
 //!   population standard deviation σ = √(Σ V_f (x − m)² / Σ V_f), no Bessel
@@ -348,7 +348,7 @@ fn scene_facts(f: &RunFile) -> Result<SceneFacts, String> {
     let overrides = overrides_of(&f.attr_str("command_line").unwrap_or_default());
     let label = format!("{file} (its scene)");
     let base = f.attr_str("scene_path").and_then(|p| Path::new(&p).parent().map(Path::to_path_buf)).unwrap_or_default();
-    let scene = crate::config::parse_scene_in(&text, &label, &overrides, &base).map_err(|e| e.to_string())?;
+    let scene = crate::scenes::parse_scene_in(&text, &label, &overrides, &base).map_err(|e| e.to_string())?;
     let meso = scene.mesoscale.as_ref().ok_or_else(|| format!("{file}: not a planar-impact mesoscale run (its scene has no [impact] table)"))?;
     let mut table: toml::Table = text.parse().map_err(|e| format!("{label}: {e}"))?;
     for o in &overrides {

@@ -1,6 +1,7 @@
 //! Reading a scene: TOML syntax, overrides, schema, validation — each failure an
 //! error that names the file, the key path, the value and what is allowed.
 
+use super::impact::{PlanarImpactSpec, is_mesoscale};
 use super::{Scene, apply_override, validate};
 use std::fmt;
 use std::path::Path;
@@ -39,30 +40,27 @@ impl SceneError {
     }
 }
 
-/// Reads, overrides, parses and validates the scene at `path`.
-/// `overrides` are `key.path=value` strings as given to `--set`.
-pub fn load_scene(path: &Path, overrides: &[String]) -> Result<(Scene, String), SceneError> {
-    let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| SceneError {
-        file: file.clone(),
+/// The text of the scene file at `path`.
+pub fn read_scene_text(path: &Path) -> Result<String, SceneError> {
+    std::fs::read_to_string(path).map_err(|e| SceneError {
+        file: path.display().to_string(),
         key: None,
         position: None,
         message: format!("cannot read the scene file: {e}"),
-    })?;
-    let base = path.parent().map(std::path::Path::to_path_buf).unwrap_or_default();
-    let scene = parse_scene_in(&text, &file, overrides, &base)?;
-    Ok((scene, text))
+    })
 }
 
-/// Parses scene text (`file` only labels errors); table paths resolve against the
-/// current directory.
-pub fn parse_scene(text: &str, file: &str, overrides: &[String]) -> Result<Scene, SceneError> {
-    parse_scene_in(text, file, overrides, std::path::Path::new("."))
+/// A scene file as written: an ordinary scene, or the schema of a problem generator
+/// that the `scenes` layer expands into one.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SceneSpec {
+    Plain(Scene),
+    PlanarImpact(Box<PlanarImpactSpec>),
 }
 
-/// Parses scene text with table paths resolved against `base_dir`, and loads (and
-/// so checks) every table the scene names.
-pub fn parse_scene_in(text: &str, file: &str, overrides: &[String], base_dir: &std::path::Path) -> Result<Scene, SceneError> {
+/// Parses scene text (`file` only labels errors) with the `--set` style
+/// `overrides` applied, into its schema; nothing is expanded or validated yet.
+pub fn parse_spec(text: &str, file: &str, overrides: &[String]) -> Result<SceneSpec, SceneError> {
     let mut table: toml::Table = text.parse().map_err(|e: toml::de::Error| {
         let position = e.span().map(|s| line_col(text, s.start));
         SceneError { file: file.to_string(), key: None, position, message: format!("TOML syntax: {}", e.message().trim()) }
@@ -86,12 +84,16 @@ pub fn parse_scene_in(text: &str, file: &str, overrides: &[String], base_dir: &s
         let message = with_suggestion(&e.inner().to_string());
         SceneError { file: file.to_string(), key: (key != ".").then_some(key), position: None, message }
     };
-    let mut scene: Scene = if super::planar_impact::is_mesoscale(&table) {
-        let spec: super::planar_impact::PlanarImpactSpec = serde_path_to_error::deserialize(table).map_err(schema_error)?;
-        super::planar_impact::expand(&spec, file, base_dir)?
+    if is_mesoscale(&table) {
+        Ok(SceneSpec::PlanarImpact(Box::new(serde_path_to_error::deserialize(table).map_err(schema_error)?)))
     } else {
-        serde_path_to_error::deserialize(table).map_err(schema_error)?
-    };
+        Ok(SceneSpec::Plain(serde_path_to_error::deserialize(table).map_err(schema_error)?))
+    }
+}
+
+/// Validates a scene ready to run, with table paths resolved against `base_dir`, and
+/// loads (and so checks) every table it names.
+pub fn finish(mut scene: Scene, file: &str, base_dir: &Path) -> Result<Scene, SceneError> {
     validate(&scene).map_err(|(key, message)| SceneError::at(file, key, message))?;
     scene.base_dir = base_dir.to_path_buf();
     for (i, m) in scene.materials.iter().enumerate() {
@@ -100,6 +102,18 @@ pub fn parse_scene_in(text: &str, file: &str, overrides: &[String], base_dir: &s
         }
     }
     Ok(scene)
+}
+
+/// Parses and validates an ordinary scene (tables resolved against the current
+/// directory). A planar-impact scene is refused: its expansion is a problem
+/// generator, so it is read by `scenes::parse_scene`, which takes every scene.
+pub fn parse_scene(text: &str, file: &str, overrides: &[String]) -> Result<Scene, SceneError> {
+    match parse_spec(text, file, overrides)? {
+        SceneSpec::Plain(scene) => finish(scene, file, Path::new(".")),
+        SceneSpec::PlanarImpact(_) => {
+            Err(SceneError::at(file, "impact", "a planar-impact scene is expanded by the scenes layer; read it with scenes::parse_scene"))
+        }
+    }
 }
 
 fn line_col(text: &str, offset: usize) -> (usize, usize) {

@@ -6,15 +6,15 @@
 //! the file, the key path, the offending value and what is allowed.
 
 mod boundary;
+pub mod impact;
 mod load;
 mod overrides;
-pub mod planar_impact;
 mod validate;
 
 pub use boundary::{BoundaryKind, BoundarySpec};
-pub use load::{SceneError, load_scene, parse_scene, parse_scene_in};
+pub use impact::{Inclusion, Mesoscale, Plate};
+pub use load::{SceneError, SceneSpec, finish, parse_scene, parse_spec, read_scene_text};
 pub use overrides::apply_override;
-pub use planar_impact::{Inclusion, Mesoscale, Plate};
 
 use serde::Deserialize;
 
@@ -45,6 +45,20 @@ pub struct Scene {
     /// plates, chondrules, abundances; None for an ordinary scene.
     #[serde(skip)]
     pub mesoscale: Option<Mesoscale>,
+}
+
+impl Scene {
+    /// Whether the scene needs the per-material machinery: several materials, void,
+    /// tracers, or a porous or strong material (whose history variables live per
+    /// material).
+    pub fn is_multi_material(&self) -> bool {
+        let void = |st: &StateSpec| st.material == VOID;
+        self.materials.len() > 1
+            || self.tracers.is_some()
+            || self.materials.iter().any(|m| m.porosity.is_some() || m.strength.is_some())
+            || void(&self.initial.background)
+            || self.initial.regions.iter().any(|r| void(&r.state))
+    }
 }
 
 /// Lagrangian tracers (docs/method.md §4): `[tracers]` in a scene, `tracers.*` in a
@@ -557,4 +571,4 @@ impl Default for OutputSpec {
     }
 }
 
-pub use validate::{strength_params, validate};
+pub use validate::{MAX_CELLS, strength_params, validate};

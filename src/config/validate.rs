@@ -205,7 +205,7 @@ pub fn validate(s: &Scene) -> Check {
 /// `run::write_snapshot`).
 pub fn png_fields(s: &Scene) -> Vec<String> {
     let mut f: Vec<String> = ["density", "pressure", "internal_energy", "vx_cell", "vy_cell"].map(String::from).to_vec();
-    if !crate::setup::is_multi_material(s) {
+    if !s.is_multi_material() {
         f.push("temperature".into());
         return f;
     }

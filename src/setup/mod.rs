@@ -10,8 +10,6 @@ use crate::hydro::{Direction, Params, Solver};
 use crate::state::State;
 use crate::tracers::{Motion, Tracers};
 
-pub mod inclusions;
-
 /// The grid a scene asks for.
 pub fn grid(scene: &Scene) -> Grid {
     let [nx, ny] = scene.grid.cells;
@@ -193,17 +191,6 @@ fn material_index(scene: &Scene, spec: &StateSpec) -> Option<usize> {
     scene.materials.iter().position(|m| m.name == spec.material)
 }
 
-/// Whether a scene needs the per-material machinery: several materials, void, or a
-/// porous or strong material (whose history variables live per material).
-pub fn is_multi_material(scene: &Scene) -> bool {
-    let void = |st: &StateSpec| st.material == crate::config::VOID;
-    scene.materials.len() > 1
-        || scene.tracers.is_some()
-        || scene.materials.iter().any(|m| m.porosity.is_some() || m.strength.is_some())
-        || void(&scene.initial.background)
-        || scene.initial.regions.iter().any(|r| void(&r.state))
-}
-
 /// Initial distension of each material (1 for non-porous ones).
 fn initial_distension(scene: &Scene) -> Vec<f64> {
     scene.materials.iter().map(|m| m.porosity.as_ref().map_or(1.0, |p| 1.0 / (1.0 - p.porosity))).collect()
@@ -252,7 +239,7 @@ pub fn initial_state(scene: &Scene, g: &Grid, eos: &[Eos]) -> (State, Option<Mat
     let mut st = State::new(g.clone());
     let n = scene.numerics.init_subsamples as usize;
     let cnt = (n * n) as f64;
-    let multi = is_multi_material(scene);
+    let multi = scene.is_multi_material();
     let alpha0 = initial_distension(scene);
     let index = RegionIndex::new(scene, g);
     let mut mats = multi.then(|| {
@@ -457,7 +444,7 @@ fn describe_mesoscale(o: &mut String, m: &crate::config::Mesoscale, g: &Grid) {
         "end time   {:.4e} s ({})",
         m.end_time,
         if m.end_time_auto {
-            format!("auto: {} (L_f/U + (L_f + L_c + L_s)/c_L), the flyer's rear release past the sample", crate::config::planar_impact::SPEED_MARGIN)
+            format!("auto: {} (L_f/U + (L_f + L_c + L_s)/c_L), the flyer's rear release past the sample", crate::scenes::planar_impact::SPEED_MARGIN)
         } else {
             "given".into()
         }
@@ -506,13 +493,13 @@ mod tests {
         files.push(dir.join("planar_dunite_serpentine.toml"));
         files.sort();
         for f in &files {
-            let (mut scene, _) = crate::config::load_scene(f, &[]).unwrap();
+            let (mut scene, _) = crate::scenes::load_scene(f, &[]).unwrap();
             // Coarser grids keep the test fast; the lookup does not depend on the size.
             let [nx, ny] = scene.grid.cells;
             scene.grid.cells = [nx.min(120), ny.min(120)];
             assert_index_matches(&scene);
         }
-        let (scene, _) = crate::config::load_scene(&dir.join("reference.toml"), &["resolution.cppr=3".into()]).unwrap();
+        let (scene, _) = crate::scenes::load_scene(&dir.join("reference.toml"), &["resolution.cppr=3".into()]).unwrap();
         assert!(scene.initial.regions.len() > 50);
         assert_index_matches(&scene);
     }

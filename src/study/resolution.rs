@@ -76,13 +76,13 @@ fn sets_for(base: &[String], cppr: f64) -> Vec<String> {
 
 /// Refuses a scene whose chondrule layout would change with the resolution.
 fn check_same_layout(scene: &Path, base: &[String], cpprs: &[f64]) -> Result<(), String> {
-    let (plain, _) = crate::config::load_scene(scene, base).map_err(|e| e.to_string())?;
+    let (plain, _) = crate::scenes::load_scene(scene, base).map_err(|e| e.to_string())?;
     if plain.mesoscale.is_none() {
         return Err(format!("{}: not a planar-impact mesoscale scene (no [impact] table)", scene.display()));
     }
     let mut first: Option<Vec<crate::config::Inclusion>> = None;
     for &c in cpprs {
-        let (s, _) = crate::config::load_scene(scene, &sets_for(base, c)).map_err(|e| e.to_string())?;
+        let (s, _) = crate::scenes::load_scene(scene, &sets_for(base, c)).map_err(|e| e.to_string())?;
         let m = s.mesoscale.ok_or_else(|| format!("{}: not a planar-impact mesoscale scene (no [impact] table)", scene.display()))?;
         match &first {
             None => first = Some(m.disks),

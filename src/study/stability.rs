@@ -36,7 +36,8 @@
 //! by a tilted flyer. `Size::Small` versions run in `cargo test`; `Size::Full`
 //! doubles the resolution and the end time and enlarges the planar plates.
 
-use crate::config::{Scene, SceneError, parse_scene};
+use crate::config::{Scene, SceneError};
+use crate::scenes::parse_scene;
 use crate::eos::{Eos, EquationOfState};
 use crate::hydro::Solver;
 use crate::hydro::materials::F_EPS;
@@ -284,7 +285,7 @@ fn planar_base(d: &Dims) -> String {
 /// 300 K and its reference pressure, as the planar scenes use.
 fn solid_300(table: &str) -> (f64, f64) {
     let t = crate::eos::library::load(table, std::path::Path::new(".")).expect("shipped table");
-    crate::config::planar_impact::initial_solid(&t)
+    crate::scenes::initial_solid(&t)
 }
 
 /// A hand-built two-material scene: porous dunite matrix (φ given, matrix

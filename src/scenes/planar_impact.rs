@@ -52,11 +52,14 @@
 //! pressure because set-up would invert P for a porous state at P_s = α_0 P, which is
 //! not the 300 K state.
 
-use super::{
-    Boundaries, BoundaryKind, BoundarySpec, Disk, EosSpec, GridSpec, InitialSpec, MaterialSpec, Numerics, OutputSpec, PorositySpec, Rect, RegionSpec, Scene,
-    SceneError, StateSpec, StrengthSpec, TimeSpec,
+use super::packing::{PackRequest, pack};
+use super::solid::initial_solid;
+use super::waves::{flyer_for_duration, wave_speeds};
+use crate::config::impact::{EndTime, Mesoscale, PlanarImpactSpec, Plate};
+use crate::config::{
+    Boundaries, BoundaryKind, BoundarySpec, Disk, EosSpec, GridSpec, InitialSpec, MaterialSpec, PorositySpec, Rect, RegionSpec, Scene, SceneError, StateSpec,
+    StrengthSpec, TimeSpec,
 };
-use serde::{Deserialize, Deserializer};
 
 /// Void cells left of the flyer (at least; the grid's rounding is added to them).
 pub const VOID_CELLS: u64 = 8;
@@ -66,316 +69,11 @@ pub const COVER_DIAMETERS: f64 = 4.0;
 pub const SAMPLE_DIAMETERS: f64 = 4.0;
 /// Safety factor m on the estimated wave speeds and times (see the module docs).
 pub const SPEED_MARGIN: f64 = 1.25;
-/// Initial temperature of every material (K).
-pub const T_INITIAL: f64 = 300.0;
 /// Largest number of chondrules a scene may ask for (checked before placing).
 pub const MAX_DISKS: f64 = 1e6;
 /// Cells per mean chondrule radius when neither `resolution.cppr` nor
 /// `resolution.cell_size` is given.
 pub const DEFAULT_CPPR: f64 = 10.0;
-
-/// A planar-impact mesoscale scene as written (SI: m, m/s, s).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct PlanarImpactSpec {
-    #[serde(default)]
-    pub title: String,
-    /// Seed of the chondrule layout (same seed, same layout).
-    #[serde(default = "one_u64")]
-    pub seed: u64,
-    pub impact: ImpactSpec,
-    pub sample: SampleSpec,
-    #[serde(default)]
-    pub matrix: MatrixSpec,
-    #[serde(default)]
-    pub chondrules: ChondruleSpec,
-    #[serde(default)]
-    pub resolution: ResolutionSpec,
-    #[serde(default)]
-    pub flyer: PlateSpec,
-    #[serde(default)]
-    pub cover: PlateSpec,
-    #[serde(default)]
-    pub buffer: PlateSpec,
-    #[serde(default)]
-    pub time: MesoTimeSpec,
-    #[serde(default)]
-    pub tracers: TracerSpec,
-    #[serde(default)]
-    pub numerics: Numerics,
-    #[serde(default)]
-    pub output: OutputSpec,
-}
-
-fn one_u64() -> u64 {
-    1
-}
-
-/// The impact.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct ImpactSpec {
-    /// Flyer velocity v_i along +x (m/s).
-    pub velocity: f64,
-}
-
-/// The sample plate, whose statistics count.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct SampleSpec {
-    /// Matrix abundance A_mi = matrix area / total area (fraction, 0–1), honoured in
-    /// every plate.
-    pub matrix_abundance: f64,
-    /// Thickness along x (m); default [`SAMPLE_DIAMETERS`] largest diameters.
-    pub thickness: Option<f64>,
-    /// Extent along y, the period of the layout (m).
-    pub width: f64,
-    /// Wanted shock duration (s) at the sample's far side, where it is shortest:
-    /// sizes the flyer (see the module docs). Not with `flyer.thickness`.
-    pub shock_duration: Option<f64>,
-}
-
-/// The matrix: a porous solid (ε–α, docs/method.md §2 defaults) with matrix strength.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct MatrixSpec {
-    /// Solid EOS table: a shipped table's name (`"dunite"`, `"serpentine"`) or a
-    /// table file (iSALE ANEOS, SESAME, ours), relative to the scene file.
-    #[serde(default = "dunite")]
-    pub material: String,
-    /// Initial matrix porosity φ_mi (fraction).
-    #[serde(default = "default_porosity")]
-    pub porosity: f64,
-    /// ε–α compaction rate κ.
-    #[serde(default = "default_kappa")]
-    pub kappa: f64,
-    /// Volumetric strain at the onset of plastic compaction ε_e (< 0).
-    #[serde(default = "default_eps_e")]
-    pub eps_e: f64,
-    /// Distension at the exponential → power-law transition α_x.
-    #[serde(default = "one_f64")]
-    pub alpha_x: f64,
-    /// Porous/solid elastic sound-speed ratio χ.
-    #[serde(default = "one_f64")]
-    pub chi: f64,
-    /// Strength overrides of the `matrix` preset (the melt temperature defaults to
-    /// 1098 K for serpentine, 1373 K for dunite).
-    pub strength: Option<StrengthSpec>,
-}
-
-impl Default for MatrixSpec {
-    fn default() -> Self {
-        Self { material: dunite(), porosity: default_porosity(), kappa: default_kappa(), eps_e: default_eps_e(), alpha_x: 1.0, chi: 1.0, strength: None }
-    }
-}
-
-fn dunite() -> String {
-    "dunite".into()
-}
-fn default_porosity() -> f64 {
-    0.7
-}
-fn default_kappa() -> f64 {
-    0.98
-}
-fn default_eps_e() -> f64 {
-    -1e-5
-}
-fn one_f64() -> f64 {
-    1.0
-}
-
-/// The chondrules: non-porous disks with chondrule strength.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct ChondruleSpec {
-    /// Diameter range [d_min, d_max] (m) of the uniform distribution.
-    #[serde(default = "default_diameter")]
-    pub diameter: [f64; 2],
-    /// Solid EOS table: a shipped table's name or a table file, as `matrix.material`.
-    #[serde(default = "dunite")]
-    pub material: String,
-    /// Strength overrides of the `chondrule` preset.
-    pub strength: Option<StrengthSpec>,
-}
-
-impl Default for ChondruleSpec {
-    fn default() -> Self {
-        Self { diameter: default_diameter(), material: dunite(), strength: None }
-    }
-}
-
-fn default_diameter() -> [f64; 2] {
-    [0.3e-3, 1.0e-3]
-}
-
-/// Grid resolution: give at most one of the two (default [`DEFAULT_CPPR`] cppr).
-#[derive(Clone, Debug, Deserialize, PartialEq, Default)]
-#[serde(deny_unknown_fields)]
-pub struct ResolutionSpec {
-    /// Cells per mean chondrule radius; cell size = mean radius / cppr.
-    pub cppr: Option<f64>,
-    /// Cell size (m); cppr = mean radius / cell size.
-    pub cell_size: Option<f64>,
-}
-
-/// A plate whose thickness may be derived.
-#[derive(Clone, Debug, Deserialize, PartialEq, Default)]
-#[serde(deny_unknown_fields)]
-pub struct PlateSpec {
-    /// Thickness along x (m); derived when omitted (see the module docs).
-    pub thickness: Option<f64>,
-}
-
-/// End time of a mesoscale run.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum EndTime {
-    /// The estimate of the module docs.
-    Auto,
-    /// Seconds.
-    Seconds(f64),
-}
-
-impl<'de> Deserialize<'de> for EndTime {
-    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct V;
-        impl serde::de::Visitor<'_> for V {
-            type Value = EndTime;
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("a time in seconds or the string \"auto\"")
-            }
-            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<EndTime, E> {
-                Ok(EndTime::Seconds(v))
-            }
-            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<EndTime, E> {
-                Ok(EndTime::Seconds(v as f64))
-            }
-            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<EndTime, E> {
-                Ok(EndTime::Seconds(v as f64))
-            }
-            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<EndTime, E> {
-                if v == "auto" { Ok(EndTime::Auto) } else { Err(E::custom(format!("value \"{v}\": give a time in seconds or \"auto\""))) }
-            }
-        }
-        d.deserialize_any(V)
-    }
-}
-
-/// Time control of a mesoscale scene; as [`TimeSpec`] but `end` may be `"auto"`.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct MesoTimeSpec {
-    /// End time (s) or `"auto"`.
-    #[serde(default = "auto")]
-    pub end: EndTime,
-    #[serde(default = "super::default_cfl")]
-    pub cfl: f64,
-    #[serde(default = "super::default_growth")]
-    pub growth: f64,
-    pub dt_initial: Option<f64>,
-    pub dt_max: Option<f64>,
-    #[serde(default = "super::default_dt_floor")]
-    pub dt_min: f64,
-    #[serde(default = "super::default_dt_floor_relative")]
-    pub dt_min_relative: f64,
-    pub max_cycles: Option<u64>,
-}
-
-fn auto() -> EndTime {
-    EndTime::Auto
-}
-
-impl Default for MesoTimeSpec {
-    fn default() -> Self {
-        Self {
-            end: EndTime::Auto,
-            cfl: super::default_cfl(),
-            growth: super::default_growth(),
-            dt_initial: None,
-            dt_max: None,
-            dt_min: super::default_dt_floor(),
-            dt_min_relative: super::default_dt_floor_relative(),
-            max_cycles: None,
-        }
-    }
-}
-
-pub use super::TracerSpec;
-
-/// One plate of the stack.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Plate {
-    /// `flyer`, `cover`, `sample` or `buffer`.
-    pub name: &'static str,
-    /// Extent along x (m).
-    pub x: [f64; 2],
-    /// Whether the thickness was derived rather than given.
-    pub derived: bool,
-    /// Achieved matrix abundance of the plate (fraction).
-    pub matrix_abundance: f64,
-    /// Drawn chondrules that found no room and were replaced by smaller ones.
-    pub replaced: usize,
-}
-
-impl Plate {
-    pub fn thickness(&self) -> f64 {
-        self.x[1] - self.x[0]
-    }
-}
-
-/// A chondrule: centre (m; 0 ≤ y < W), radius (m), index of its plate in
-/// [`Mesoscale::plates`].
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Inclusion {
-    pub centre: [f64; 2],
-    pub radius: f64,
-    pub plate: usize,
-}
-
-/// What a mesoscale scene derived, kept on the [`Scene`].
-#[derive(Clone, Debug, PartialEq)]
-pub struct Mesoscale {
-    /// Flyer, cover, sample, buffer, in this order.
-    pub plates: Vec<Plate>,
-    /// Period along y (m).
-    pub width: f64,
-    /// The chondrules (each once; periodic copies are only in the scene's regions).
-    pub disks: Vec<Inclusion>,
-    /// Requested matrix abundance A_mi (fraction).
-    pub matrix_abundance_requested: f64,
-    /// Achieved matrix abundance of the sample plate (fraction).
-    pub matrix_abundance: f64,
-    /// Initial matrix porosity φ_mi.
-    pub matrix_porosity: f64,
-    /// Initial bulk porosity of the sample φ_bi = A_mi φ_mi (achieved A_mi).
-    pub bulk_porosity: f64,
-    /// Cells per mean radius and cell size Δx (m); Δy = W/n_y may differ from Δx by
-    /// the rounding of W to whole cells.
-    pub cppr: f64,
-    pub cell_size: f64,
-    /// Impact velocity (m/s).
-    pub velocity: f64,
-    /// Estimated shock speed U and Lagrangian release speed c_L (m/s).
-    pub shock_speed: f64,
-    pub release_speed: f64,
-    /// End time (s) and whether it was estimated (`"auto"`).
-    pub end_time: f64,
-    pub end_time_auto: bool,
-    pub tracers: TracerSpec,
-    pub seed: u64,
-}
-
-impl Mesoscale {
-    /// The plate called `name`.
-    pub fn plate(&self, name: &str) -> Option<&Plate> {
-        self.plates.iter().find(|p| p.name == name)
-    }
-}
-
-/// Whether a parsed scene table describes a planar-impact mesoscale scene.
-pub fn is_mesoscale(table: &toml::Table) -> bool {
-    table.contains_key("impact")
-}
 
 fn check_fraction(file: &str, key: &str, v: f64, lo: f64, hi: f64, what: &str) -> Result<(), SceneError> {
     if v.is_finite() && v >= lo && v <= hi { Ok(()) } else { Err(SceneError::at(file, key, format!("value {v} must lie in [{lo}, {hi}] ({what})"))) }
@@ -474,10 +172,10 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
     let nx_f = (length / dx).ceil() + VOID_CELLS as f64;
     let ny_f = (width / dx).round().max(1.0);
     let cells = nx_f * ny_f;
-    if !(cells <= super::validate::MAX_CELLS as f64) {
+    if !(cells <= crate::config::MAX_CELLS as f64) {
         return Err(err(
             "resolution",
-            format!("{nx_f:.0} × {ny_f:.0} = {cells:.3e} cells at cell size {dx:.3e} m; at most {} are allowed", super::validate::MAX_CELLS),
+            format!("{nx_f:.0} × {ny_f:.0} = {cells:.3e} cells at cell size {dx:.3e} m; at most {} are allowed", crate::config::MAX_CELLS),
         ));
     }
     let mean_area = std::f64::consts::PI / 12.0 * (d_min * d_min + d_min * d_max + d_max * d_max);
@@ -495,7 +193,7 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
         Plate { name: "sample", x: [l_c, x_s], derived: sample_given.is_none(), matrix_abundance: 0.0, replaced: 0 },
         Plate { name: "buffer", x: [x_s, x_hi], derived: buffer_given.is_none(), matrix_abundance: 0.0, replaced: 0 },
     ];
-    let packing = crate::setup::inclusions::pack(&crate::setup::inclusions::PackRequest {
+    let packing = pack(&PackRequest {
         plates: plates.iter().map(|p| (p.name, p.x)).collect(),
         width,
         diameter: [d_min, d_max],
@@ -524,7 +222,7 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
         if s.melt_temperature.is_none() {
             s.melt_temperature = melt;
         }
-        super::strength_params(&s).map_err(|e| err(&format!("{key}.strength"), e))?;
+        crate::config::strength_params(&s).map_err(|e| err(&format!("{key}.strength"), e))?;
         Ok(s)
     };
     let materials = vec![
@@ -558,7 +256,7 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
         }
     };
     let v = spec.impact.velocity;
-    let void = StateSpec { material: super::VOID.into(), density: None, pressure: None, internal_energy: None, velocity: [0.0, 0.0], radial_velocity: None };
+    let void = StateSpec { material: crate::config::VOID.into(), density: None, pressure: None, internal_energy: None, velocity: [0.0, 0.0], radial_velocity: None };
     let y_all = [-width, 2.0 * width];
     let mut regions = vec![
         RegionSpec { rect: Some(Rect { x: [-l_f, 0.0], y: y_all }), half_plane: None, disk: None, state: state("matrix", v) },
@@ -642,74 +340,4 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
 fn is_serpentine(table: &str) -> bool {
     let stem = std::path::Path::new(table).file_name().map_or(table.into(), |f| f.to_string_lossy().to_lowercase());
     stem.starts_with("serp")
-}
-
-/// Flyer thickness L_f (m) that gives a shock duration `d` (s) at X_s, the sample's
-/// far side, for shock speed `u` and Lagrangian release speed `c_l` (m/s): the release
-/// from the flyer's rear reaches X_s at L_f/U + (L_f + X_s)/c_L, the shock at X_s/U, so
-/// L_f = (d + X_s (1/U − 1/c_L)) / (1/U + 1/c_L). The duration is shortest there
-/// (c_L > U), so every sample point sees at least `d`.
-pub fn flyer_for_duration(d: f64, x_s: f64, u: f64, c_l: f64) -> f64 {
-    (d + x_s * (1.0 / u - 1.0 / c_l)) / (1.0 / u + 1.0 / c_l)
-}
-
-/// Expected times (s) of a planar-impact scene, from the estimated speeds: the
-/// shock's arrival at the sample, its exit at the sample's far side, the arrival of
-/// the flyer's rear release there, and the shock duration at the far side.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Timeline {
-    pub shock_in: f64,
-    pub shock_out: f64,
-    pub release_out: f64,
-    pub duration_out: f64,
-}
-
-impl Mesoscale {
-    /// The expected timeline (see [`Timeline`]).
-    pub fn timeline(&self) -> Timeline {
-        let (u, c) = (self.shock_speed, self.release_speed);
-        let l_f = self.plates[0].thickness();
-        let (x_in, x_out) = (self.plates[2].x[0], self.plates[2].x[1]);
-        let release_out = l_f / u + (l_f + x_out) / c;
-        Timeline { shock_in: x_in / u, shock_out: x_out / u, release_out, duration_out: release_out - x_out / u }
-    }
-}
-
-/// Solid density ρ_300 with P(ρ_300, 300 K) = P_ref, and e(ρ_300, 300 K) (module
-/// docs); the table's reference density if the isotherm does not cross P_ref within
-/// ±10 % of it.
-pub fn initial_solid(t: &crate::eos::table::TableEos) -> (f64, f64) {
-    let (_, rho_ref, p_ref) = t.reference();
-    let f = |rho: f64| t.state_rt(rho, T_INITIAL).0 - p_ref;
-    let (mut lo, mut hi) = (0.9 * rho_ref, 1.1 * rho_ref);
-    let rho = if f(lo) < 0.0 && f(hi) > 0.0 {
-        for _ in 0..100 {
-            let mid = 0.5 * (lo + hi);
-            if f(mid) < 0.0 { lo = mid } else { hi = mid }
-        }
-        0.5 * (lo + hi)
-    } else {
-        rho_ref
-    };
-    (rho, t.state_rt(rho, T_INITIAL).1)
-}
-
-/// Shock speed U and Lagrangian release speed c_L = c ρ/ρ_00 (m/s) of the symmetric
-/// impact at `v` into the matrix solid at bulk porosity `phi_b` (module docs).
-fn wave_speeds(table: &crate::eos::table::TableEos, phi_b: f64, m: &MatrixSpec, v: f64, thermal_strain: bool) -> Result<(f64, f64), String> {
-    use crate::eos::EquationOfState;
-    let model = crate::porosity::EpsAlpha::from_porosity(phi_b, m.eps_e, m.kappa, m.alpha_x, m.chi)?;
-    let eos = crate::eos::Eos::Table(table.clone());
-    let h = crate::analysis::hugoniot::Hugoniot::new(eos.clone(), Some(model))?;
-    let h = if thermal_strain { h.with_thermal_strain() } else { h };
-    let p = h.symmetric_impact(v).map_err(|e| format!("value {v} m/s: no shock-speed estimate for the derived plates and end time: {e}"))?.target;
-    let rho_00 = h.initial().density;
-    let c = eos.pressure_sound(p.density * p.distension, p.energy).1;
-    let c_l = c * p.density / rho_00;
-    if !(p.us.is_finite() && p.us > 0.0 && c_l.is_finite() && c_l > 0.0) {
-        return Err(format!("value {v} m/s: the Hugoniot estimate gave U = {} m/s, c_L = {c_l} m/s", p.us));
-    }
-    // A release slower than the shock would contradict the shock's stability; the
-    // bound keeps the derivation's premise c_L > U.
-    Ok((p.us, c_l.max(p.us * 1.01)))
 }

@@ -26,7 +26,7 @@
 //! layout does not change when another plate's size does. The placement is serial:
 //! the same seed gives the same layout on any machine and thread count.
 
-use super::super::config::planar_impact::Inclusion;
+use crate::config::impact::Inclusion;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::f64::consts::PI;
