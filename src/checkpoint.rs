@@ -76,7 +76,15 @@ pub struct RunProgress {
     /// Snapshots in the run file at the checkpoint (index, time, fields).
     pub snapshots: Vec<crate::output::hdf5::SnapshotEntry>,
     /// Outputs the last cycle still owed (a write had failed).
-    pub pending: crate::run::PendingOutputs,
+    pub pending: PendingOutputs,
+}
+
+/// Outputs a completed cycle still owes (set before they are written, cleared as
+/// each is done), so that a checkpoint taken after a failed write retries it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct PendingOutputs {
+    pub tracer_sample: bool,
+    pub snapshot: bool,
 }
 
 #[derive(Serialize)]

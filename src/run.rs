@@ -1,7 +1,7 @@
 //! The `run` job: set up a scene, advance it to its end time, write the HDF5 run
 //! file as it goes (snapshots flushed at every output time), and summarise.
 
-use crate::checkpoint::{self, CheckpointError, Every, RunProgress};
+use crate::checkpoint::{self, CheckpointError, Every, PendingOutputs, RunProgress};
 use crate::config::Scene;
 use crate::hydro::{Solver, Totals};
 use crate::output::hdf5::{Centring, DiagnosticsSeries, FieldData, OutputError, Provenance, RunSummary, RunWriter, Snapshot};
@@ -89,20 +89,6 @@ pub fn install_signal_handlers() {
         // SAFETY: the handler only stores to an atomic, which is async-signal-safe.
         let _ = unsafe { signal_hook::low_level::register(sig, move || STOP_SIGNAL.store(sig, Ordering::SeqCst)) };
     }
-}
-
-/// Model times of snapshots: 0, the listed times, the interval multiples, and the end.
-pub fn output_times(scene: &Scene) -> Vec<f64> {
-    let end = scene.time.end;
-    let mut t = vec![0.0, end];
-    t.extend(scene.output.times.iter().copied());
-    if let Some(dt) = scene.output.interval {
-        let n = (end / dt).floor() as u64;
-        t.extend((1..=n).map(|k| k as f64 * dt).filter(|&x| x < end));
-    }
-    t.sort_by(f64::total_cmp);
-    t.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * end);
-    t
 }
 
 fn push_diag(d: &mut DiagnosticsSeries, s: &Solver, tot: &Totals, ke_loss: f64) {
@@ -343,14 +329,6 @@ pub fn run(scene: &Scene, scene_path: &Path, scene_text: &str, opts: &RunOptions
     }
 }
 
-/// Outputs a completed cycle still owes (set before they are written, cleared as
-/// each is done), so that a checkpoint taken after a failed write retries it.
-#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct PendingOutputs {
-    pub tracer_sample: bool,
-    pub snapshot: bool,
-}
-
 /// Everything the loop carries besides the solver; `progress` is what a checkpoint
 /// stores.
 struct Loop<'a> {
@@ -456,7 +434,7 @@ pub fn run_checkpointed(scene: &Scene, scene_path: &Path, scene_text: &str, opts
                 scene,
                 progress,
                 pending: PendingOutputs { tracer_sample: true, snapshot: true },
-                times: output_times(scene),
+                times: setup::output_times(scene),
                 writer,
                 png,
                 last_checkpoint: checkpoint_path.as_ref().map(|_| (0, Instant::now())),
@@ -637,7 +615,7 @@ fn resume<'a>(scene: &'a Scene, opts: &RunOptions, ck: &CheckpointOptions, file:
         scene,
         pending: progress.pending,
         progress: RunProgress { output: output.clone(), ..progress },
-        times: output_times(scene),
+        times: setup::output_times(scene),
         writer,
         png: PngOutput { stem: output.with_extension(""), fields: &scene.output.png, end: scene.time.end },
         last_checkpoint: checkpoint_path.as_ref().map(|_| (header.cycle, Instant::now())),

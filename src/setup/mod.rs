@@ -353,6 +353,20 @@ pub fn solver(scene: &Scene) -> Solver {
     solver
 }
 
+/// Model times of snapshots: 0, the listed times, the interval multiples, and the end.
+pub fn output_times(scene: &Scene) -> Vec<f64> {
+    let end = scene.time.end;
+    let mut t = vec![0.0, end];
+    t.extend(scene.output.times.iter().copied());
+    if let Some(dt) = scene.output.interval {
+        let n = (end / dt).floor() as u64;
+        t.extend((1..=n).map(|k| k as f64 * dt).filter(|&x| x < end));
+    }
+    t.sort_by(f64::total_cmp);
+    t.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * end);
+    t
+}
+
 /// Names of the tracer plate indices of a scene: "none" (0), then its plates.
 pub fn plate_names(scene: &Scene) -> Vec<&'static str> {
     let mut names = vec!["none"];
@@ -393,7 +407,7 @@ pub fn describe(scene: &Scene, file: &str) -> String {
         "time       end {:.4e} s, CFL {}, growth ≤ {}×; initial stable Δt {:.4e} s (cell {:?}), {est}",
         scene.time.end, scene.time.cfl, scene.time.growth, dt, cell
     );
-    let times = crate::run::output_times(scene);
+    let times = output_times(scene);
     let _ =
         writeln!(o, "output     {} snapshots (t = 0 … {:.4e} s), diagnostics every {} cycle(s)", times.len(), scene.time.end, scene.output.diagnostics_every);
     let bytes = solver.memory_bytes() as f64;
