@@ -2,7 +2,7 @@
 //! at the requested abundance), the `--set` keys a study sweeps, and the `check`,
 //! `setup --png` and PNG snapshot paths of the binary.
 
-use mesoshock::config::{EosSpec, Mesoscale, Scene};
+use mesoshock::config::{EosSpec, Mesoscale, Scene, TracerMethod};
 use mesoshock::scenes::load_scene;
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -161,10 +161,11 @@ fn required_set_keys_change_what_they_should() {
     assert_eq!(e.key.as_deref(), Some("time.end"));
     assert!(e.message.contains("auto"), "{e}");
 
-    assert_eq!(m0.tracers.method, "material");
-    assert_eq!(meso(&scene(&["tracers.method=velocity"])).tracers.method, "velocity");
+    assert_eq!(m0.tracers.method, TracerMethod::Material);
+    assert_eq!(meso(&scene(&["tracers.method=velocity"])).tracers.method, TracerMethod::Velocity);
     let e = load_scene(&reference(), &["tracers.method=fluid".into()]).unwrap_err();
     assert_eq!(e.key.as_deref(), Some("tracers.method"));
+    assert!(e.message.contains("`fluid`") && e.message.contains("`material` or `velocity`"), "{e}");
 
     let s = scene(&["chondrules.diameter=[0.2e-3,0.4e-3]"]);
     assert!(meso(&s).disks.iter().all(|d| (0.1e-3..=0.2e-3).contains(&d.radius)));

@@ -191,6 +191,25 @@ pressure = 1.0
     }
 
     #[test]
+    fn option_strings_keep_their_spellings_and_bad_ones_name_key_value_and_choices() {
+        let sets = ["numerics.first_sweep=y", "numerics.interface=donor_cell", "numerics.mixed_cell_closure=pressure_relaxation", "tracers.method=velocity"];
+        let s = parse_scene(MINIMAL, "m.toml", &sets.map(String::from)).unwrap();
+        let n = &s.numerics;
+        let spelt = [n.first_sweep.as_str(), n.interface.as_str(), n.mixed_cell_closure.as_str(), s.tracers.as_ref().unwrap().method.as_str()];
+        assert_eq!(spelt, ["y", "donor_cell", "pressure_relaxation", "velocity"]);
+        for (key, allowed) in [
+            ("numerics.first_sweep", "`x` or `y`"),
+            ("numerics.interface", "`plic` or `donor_cell`"),
+            ("numerics.mixed_cell_closure", "`equal_strain` or `pressure_relaxation`"),
+            ("tracers.method", "`material` or `velocity`"),
+        ] {
+            let e = parse_scene(MINIMAL, "m.toml", &[format!("{key}=sideways")]).unwrap_err();
+            assert_eq!(e.key.as_deref(), Some(key));
+            assert!(e.message.contains("`sideways`") && e.message.contains(allowed), "{e}");
+        }
+    }
+
+    #[test]
     fn unknown_eos_type_suggests() {
         let text = MINIMAL.replace("ideal_gas", "ideal_gass");
         let e = parse_scene(&text, "m.toml", &[]).unwrap_err();

@@ -18,6 +18,79 @@ pub use overrides::apply_override;
 
 use serde::Deserialize;
 
+/// A scene option spelled as a string in the file: a serde enum with those
+/// spellings, whose unknown values serde refuses with the key path, the value and
+/// the allowed spellings. `Debug` and `Display` print the spelling, as the options'
+/// former `String`s did, so a checkpoint's scene hash (taken over `Debug`) is
+/// unchanged.
+macro_rules! option_enum {
+    ($(#[$m:meta])* $name:ident { $($(#[$vm:meta])* $variant:ident = $spelling:literal),+ $(,)? }) => {
+        $(#[$m])*
+        #[derive(Clone, Copy, Default, Deserialize, PartialEq, Eq)]
+        pub enum $name {
+            $($(#[$vm])* #[serde(rename = $spelling)] $variant),+
+        }
+
+        impl $name {
+            /// The spelling in a scene file.
+            pub fn as_str(self) -> &'static str {
+                match self {
+                    $(Self::$variant => $spelling),+
+                }
+            }
+        }
+
+        impl std::fmt::Debug for $name {
+            fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                std::fmt::Debug::fmt(self.as_str(), f)
+            }
+        }
+
+        impl std::fmt::Display for $name {
+            fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(self.as_str())
+            }
+        }
+    };
+}
+
+option_enum! {
+    /// `tracers.method` (see [`TracerSpec::method`]).
+    TracerMethod {
+        #[default]
+        Material = "material",
+        Velocity = "velocity",
+    }
+}
+
+option_enum! {
+    /// `numerics.first_sweep` (see [`Numerics::first_sweep`]).
+    SweepAxis {
+        #[default]
+        X = "x",
+        Y = "y",
+    }
+}
+
+option_enum! {
+    /// `numerics.interface` (see [`Numerics::interface`]).
+    Interface {
+        #[default]
+        Plic = "plic",
+        DonorCell = "donor_cell",
+    }
+}
+
+option_enum! {
+    /// `numerics.mixed_cell_closure` (see [`Numerics::mixed_cell_closure`]).
+    MixedCellClosure {
+        #[default]
+        EqualStrain = "equal_strain",
+        PressureRelaxation = "pressure_relaxation",
+    }
+}
+
+
 /// A whole scene. All quantities SI: m, kg, s, Pa, J/kg, K.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -68,8 +141,8 @@ impl Scene {
 pub struct TracerSpec {
     /// `"material"` (material-flux motion, docs/method.md §4.2; the default) or
     /// `"velocity"` (bilinear node velocity).
-    #[serde(default = "default_tracer_method")]
-    pub method: String,
+    #[serde(default)]
+    pub method: TracerMethod,
     /// Lattice spacing [sx, sy] (m); default one tracer per cell, at its centre.
     #[serde(default)]
     pub spacing: Option<[f64; 2]>,
@@ -98,12 +171,8 @@ pub enum TracerRecord {
 
 impl Default for TracerSpec {
     fn default() -> Self {
-        Self { method: default_tracer_method(), spacing: None, sample_every: default_sample_every(), record: TracerRecord::Material, record_viscosity: false }
+        Self { method: TracerMethod::Material, spacing: None, sample_every: default_sample_every(), record: TracerRecord::Material, record_viscosity: false }
     }
-}
-
-fn default_tracer_method() -> String {
-    "material".into()
 }
 
 fn default_sample_every() -> u64 {
@@ -183,8 +252,8 @@ pub struct Numerics {
     pub init_subsamples: u32,
     /// Axis of the first remap sweep on the first cycle, `"x"` or `"y"`; the order
     /// alternates every cycle. Swap it when transposing a scene.
-    #[serde(default = "default_sweep")]
-    pub first_sweep: String,
+    #[serde(default)]
+    pub first_sweep: SweepAxis,
     /// Return the kinetic energy the momentum remap dissipates to the cells as
     /// internal energy (DeBar fix), so the remap conserves total energy.
     #[serde(default = "yes")]
@@ -192,13 +261,13 @@ pub struct Numerics {
     /// Material fluxes out of mixed cells: `"plic"` (Youngs interface
     /// reconstruction, sharp) or `"donor_cell"` (donor volume fractions, diffusive;
     /// for comparison).
-    #[serde(default = "default_interface")]
-    pub interface: String,
+    #[serde(default)]
+    pub interface: Interface,
     /// Mixed-cell closure: `"equal_strain"` (every material of a cell takes the same
     /// volumetric strain) or `"pressure_relaxation"` (then relaxed towards a common
     /// pressure, docs/physics.md §2.3 (b)).
-    #[serde(default = "default_closure")]
-    pub mixed_cell_closure: String,
+    #[serde(default)]
+    pub mixed_cell_closure: MixedCellClosure,
     /// Which pressure the materials of a void-free mixed cell work against in the
     /// Lagrangian step: `"material"` (each its own, the default) or `"cell"` (the
     /// cell's partial pressure, as SALEc-2D does).
@@ -237,20 +306,8 @@ pub enum MixedCellWork {
     Cell,
 }
 
-fn default_closure() -> String {
-    "equal_strain".into()
-}
-
-fn default_interface() -> String {
-    "plic".into()
-}
-
 fn yes() -> bool {
     true
-}
-
-fn default_sweep() -> String {
-    "x".into()
 }
 
 fn default_avis() -> f64 {
@@ -270,10 +327,10 @@ impl Default for Numerics {
             viscosity_quadratic: default_avis2(),
             hourglass: 0.0,
             init_subsamples: default_subsamples(),
-            first_sweep: default_sweep(),
+            first_sweep: SweepAxis::X,
             remap_ke_fix: true,
-            interface: default_interface(),
-            mixed_cell_closure: default_closure(),
+            interface: Interface::Plic,
+            mixed_cell_closure: MixedCellClosure::EqualStrain,
             mixed_cell_work: MixedCellWork::Material,
             compaction_thermal_strain: true,
             viscosity_sound_speed: ViscositySoundSpeed::Bulk,

@@ -70,18 +70,6 @@ pub fn validate(s: &Scene) -> Check {
         return fail("numerics.init_subsamples", format!("value {} must lie in 1..=64", n.init_subsamples));
     }
 
-    if n.first_sweep != "x" && n.first_sweep != "y" {
-        return fail("numerics.first_sweep", format!("value \"{}\" must be \"x\" or \"y\"", n.first_sweep));
-    }
-
-    if n.interface != "plic" && n.interface != "donor_cell" {
-        return fail("numerics.interface", format!("value \"{}\" must be \"plic\" or \"donor_cell\"", n.interface));
-    }
-
-    if n.mixed_cell_closure != "equal_strain" && n.mixed_cell_closure != "pressure_relaxation" {
-        return fail("numerics.mixed_cell_closure", format!("value \"{}\" must be \"equal_strain\" or \"pressure_relaxation\"", n.mixed_cell_closure));
-    }
-
     let b = &s.boundary;
     for (axis, lo, hi) in [("x", b.x_low.0, b.x_high.0), ("y", b.y_low.0, b.y_high.0)] {
         let (pl, ph) = (lo == BoundaryKind::Periodic, hi == BoundaryKind::Periodic);
@@ -166,9 +154,6 @@ pub fn validate(s: &Scene) -> Check {
     }
 
     if let Some(tr) = &s.tracers {
-        if tr.method != "material" && tr.method != "velocity" {
-            return fail("tracers.method", format!("value \"{}\": allowed are \"material\" and \"velocity\"", tr.method));
-        }
         if let Some([sx, sy]) = tr.spacing {
             positive("tracers.spacing.0", sx)?;
             positive("tracers.spacing.1", sy)?;

@@ -136,11 +136,6 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
     let l_s = sample_given.unwrap_or(SAMPLE_DIAMETERS * d_max);
     let x_s = l_c + l_s;
 
-    let tracer_ok = ["material", "velocity"];
-    if !tracer_ok.contains(&spec.tracers.method.as_str()) {
-        return Err(err("tracers.method", format!("value \"{}\": allowed are \"material\" and \"velocity\"", spec.tracers.method)));
-    }
-
     // Wave speeds of the homogenised mixture (module docs).
     let matrix_table = crate::eos::library::load(&m.material, base_dir).map_err(|e| err("matrix.material", e.to_string()))?;
     let chondrule_table = crate::eos::library::load(&spec.chondrules.material, base_dir).map_err(|e| err("chondrules.material", e.to_string()))?;

@@ -2,7 +2,7 @@
 //! Set-ups are separate from the solver: nothing here runs a cycle.
 
 use crate::bvals::Boundaries;
-use crate::config::{EosSpec, Scene, StateSpec};
+use crate::config::{EosSpec, Interface, MixedCellClosure, Scene, StateSpec, SweepAxis, TracerMethod};
 use crate::eos::{Eos, EquationOfState, IdealGas, MieGruneisen, StiffenedGas, Tillotson, tillotson::TillotsonParams};
 use crate::grid::Grid;
 use crate::hydro::materials::MaterialState;
@@ -51,7 +51,10 @@ pub fn params(scene: &Scene) -> Params {
         viscosity_linear: n.viscosity_linear,
         viscosity_quadratic: n.viscosity_quadratic,
         hourglass: n.hourglass,
-        first_sweep: if n.first_sweep == "y" { Direction::Y } else { Direction::X },
+        first_sweep: match n.first_sweep {
+            SweepAxis::X => Direction::X,
+            SweepAxis::Y => Direction::Y,
+        },
         remap_ke_fix: n.remap_ke_fix,
         viscosity_bulk_sound: n.viscosity_sound_speed == crate::config::ViscositySoundSpeed::Bulk,
     }
@@ -246,9 +249,12 @@ pub fn initial_state(scene: &Scene, g: &Grid, eos: &[Eos]) -> (State, Option<Mat
         let names = scene.materials.iter().map(|m| m.name.clone()).collect();
         let pmin = scene.materials.iter().map(|m| m.min_pressure).collect();
         let mut ms = MaterialState::new(g, names, eos.to_vec(), pmin);
-        ms.plic = scene.numerics.interface == "plic";
+        ms.plic = scene.numerics.interface == Interface::Plic;
         ms.cell_work = scene.numerics.mixed_cell_work == crate::config::MixedCellWork::Cell;
-        ms.relax_iterations = if scene.numerics.mixed_cell_closure == "pressure_relaxation" { 3 } else { 0 };
+        ms.relax_iterations = match scene.numerics.mixed_cell_closure {
+            MixedCellClosure::EqualStrain => 0,
+            MixedCellClosure::PressureRelaxation => 3,
+        };
         for (m, spec) in scene.materials.iter().enumerate() {
             if let Some(ps) = &spec.porosity {
                 ms.set_porous(g, m, porosity_model(ps));
@@ -338,7 +344,10 @@ pub fn solver(scene: &Scene) -> Solver {
     let (state, mats) = initial_state(scene, &g, &eos);
     let mut solver = Solver::new(state, eos[0].clone(), mats, Boundaries::from_scene(&scene.boundary), params(scene));
     if let Some(spec) = &scene.tracers {
-        let motion = if spec.method == "velocity" { Motion::Velocity } else { Motion::Material };
+        let motion = match spec.method {
+            TracerMethod::Material => Motion::Material,
+            TracerMethod::Velocity => Motion::Velocity,
+        };
         let mats = solver.materials.as_ref().expect("a scene with tracers runs the per-material path");
         let plates = scene.mesoscale.as_ref().map(|m| m.plates.clone()).unwrap_or_default();
         let plate_of = |x: f64, _y: f64| plates.iter().position(|p| x >= p.x[0] && x < p.x[1]).map_or(0, |n| n as u8 + 1);
