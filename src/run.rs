@@ -177,6 +177,9 @@ fn material_fields(s: &Solver) -> Vec<(String, &'static str, Vec<f64>, Option<St
 /// | `end_time`, `end_time_auto` | the scene's end time (s), and 1 if it was estimated (`time.end = "auto"`) |
 /// | `plates` | the plate names in order along +x (flyer, cover, sample, buffer), an array of strings |
 /// | `plate_x_<name>` | each plate's extent along x, [x_lo, x_hi] (m) |
+///
+/// `mesoshock analyze` takes its scene facts from here and never expands the scene
+/// text again, so these are written once, when the run file is created.
 fn impact_attrs(scene: &Scene, m: &crate::config::Mesoscale) -> Vec<(String, hdf5_pure::AttrValue)> {
     use hdf5_pure::AttrValue::{F64, F64Array, I64, VarLenString, VarLenStringArray};
     let table = |material: &str| {

@@ -42,14 +42,37 @@ fn f64_ds(g: &mut hdf5_pure::GroupBuilder, name: &str, v: &[f64], shape: &[u64])
     g.create_dataset(name).with_f64_data(v).with_shape(shape);
 }
 
+/// The scene facts `run` writes at the root of a planar-impact run file, as a run of
+/// the reference scene at 1500 m/s and 2.5 cppr would (speeds and plates invented).
+fn scene_facts() -> Vec<(&'static str, AttrValue)> {
+    vec![
+        ("impact_velocity", AttrValue::F64(1500.0)),
+        ("cppr", AttrValue::F64(2.5)),
+        ("matrix_material", AttrValue::VarLenString("dunite".into())),
+        ("shock_speed", AttrValue::F64(2.0e3)),
+        ("release_speed", AttrValue::F64(3.5e3)),
+        ("plate_x_flyer", AttrValue::F64Array(vec![-2.0 * MM, 0.0])),
+        ("plate_x_sample", AttrValue::F64Array(vec![0.5 * MM, 4.5 * MM])),
+    ]
+}
+
 /// Writes the synthetic run file: 10 × 4 cells of 1 mm, 3 history samples.
 fn write_synthetic(path: &Path) {
+    let scene = std::fs::read_to_string("configs/reference.toml").unwrap();
+    let command_line = "mesoshock run configs/reference.toml --set impact.velocity=1500 --set=resolution.cppr=2.5 -o x.h5";
+    write_synthetic_as(path, &scene, command_line, &scene_facts());
+}
+
+/// The synthetic run file with the given scene text, command line and root facts.
+fn write_synthetic_as(path: &Path, scene: &str, command_line: &str, facts: &[(&str, AttrValue)]) {
     let n = MATERIAL.len();
     let mut b = FileBuilder::new();
-    let scene = std::fs::read_to_string("configs/reference.toml").unwrap();
-    b.set_attr("config", AttrValue::String(scene));
+    b.set_attr("config", AttrValue::String(scene.into()));
     b.set_attr("scene_path", AttrValue::String("configs/reference.toml".into()));
-    b.set_attr("command_line", AttrValue::String("mesoshock run configs/reference.toml --set impact.velocity=1500 --set=resolution.cppr=2.5 -o x.h5".into()));
+    b.set_attr("command_line", AttrValue::String(command_line.into()));
+    for (name, value) in facts {
+        b.set_attr(name, value.clone());
+    }
     b.set_attr("complete", AttrValue::I64(1));
     b.set_attr("cycles", AttrValue::I64(123));
     b.set_attr("wall_seconds", AttrValue::F64(4.5));
@@ -173,6 +196,58 @@ fn synthetic_file_gives_the_hand_computed_reduction() {
     let (p_sh, p_sh_sd) = mean_sd(&PRESSURE_1, &VF, &[1, 4]);
     close(&r, "P_sh", p_sh);
     close(&r, "P_sh_sd", p_sh_sd);
+}
+
+/// The facts come from the file's root attributes: a scene text that does not parse
+/// and a command line asking for another velocity change nothing, and a file
+/// without the facts is refused with the attribute it lacks.
+#[test]
+fn scene_facts_are_read_from_the_run_file_not_re_derived_from_its_scene() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("facts.h5");
+    write_synthetic_as(&path, "this is [not a scene", "mesoshock run x.toml --set impact.velocity=999 --set resolution.cppr=7", &scene_facts());
+    let r = analyze(&path, &[]);
+    assert_eq!(r["v_i"], 1500.0);
+    assert_eq!(r["cppr"], 2.5);
+    assert_eq!(r["matrix_material"], "dunite");
+    assert_eq!(r["shocked_tracers"], 4.0);
+
+    let old = dir.path().join("old.h5");
+    let scene = std::fs::read_to_string("configs/reference.toml").unwrap();
+    let without_velocity: Vec<_> = scene_facts().into_iter().filter(|(k, _)| *k != "impact_velocity").collect();
+    write_synthetic_as(&old, &scene, "mesoshock run configs/reference.toml", &without_velocity);
+    let out = Command::new(BIN).arg("analyze").arg(&old).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("no root attribute `impact_velocity`") && err.contains("predates"), "{err}");
+}
+
+/// A real planar-impact run reduces the same after its scene text is replaced by one
+/// that does not parse and its command line by one asking for another velocity:
+/// what `run` writes at the root is all `analyze` needs of the scene.
+#[test]
+fn a_run_file_whose_scene_text_is_unusable_reduces_the_same() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("run.h5");
+    let sets = ["resolution.cppr=2.5", "sample.width=2e-3", "time.max_cycles=40", "output.png=[]", "tracers.sample_every=5"];
+    let mut cmd = Command::new(BIN);
+    cmd.args(["run", "configs/reference.toml", "--quiet", "-o"]).arg(&path);
+    for s in sets {
+        cmd.args(["--set", s]);
+    }
+    let out = cmd.output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let before = analyze(&path, &[]);
+
+    let file = hdf5_pure::File::open_rw(&path).unwrap();
+    file.root().set_attr("config", AttrValue::VarLenString("this is [not a scene".into())).unwrap();
+    file.root().set_attr("command_line", AttrValue::VarLenString("mesoshock run elsewhere.toml --set impact.velocity=1".into())).unwrap();
+    file.commit().unwrap();
+    file.close().unwrap();
+    let after = analyze(&path, &[]);
+    assert_eq!(before, after);
+    assert_eq!(after["cppr"], 2.5);
+    assert!(after["v_i"].as_f64().unwrap() > 1.0, "{}", after["v_i"]);
 }
 
 #[test]

@@ -302,7 +302,9 @@ pub fn weighted_mean_sd(pairs: impl Iterator<Item = (f64, f64)> + Clone) -> (f64
     (mean, var.sqrt(), dropped)
 }
 
-/// What a run file says about its scene: impact velocity (m/s), matrix material and cppr.
+/// What a run file says about its scene: impact velocity (m/s), matrix material,
+/// cppr, the sample's extent and the flyer's thickness along x (m), and the
+/// estimated shock and release speeds (m/s).
 struct SceneFacts {
     velocity: f64,
     matrix_material: String,
@@ -313,60 +315,34 @@ struct SceneFacts {
     release_speed: f64,
 }
 
-/// The `--set` overrides of a recorded command line (`--set K=V` or `--set=K=V`);
-/// a value split at spaces (e.g. `[300, 0]`) is joined back until its brackets close.
-pub fn overrides_of(command_line: &str) -> Vec<String> {
-    let tokens: Vec<&str> = command_line.split(' ').filter(|t| !t.is_empty()).collect();
-    let mut out = Vec::new();
-    let mut i = 0;
-    while i < tokens.len() {
-        let value = if tokens[i] == "--set" {
-            i += 1;
-            tokens.get(i).map(|s| s.to_string())
-        } else {
-            tokens[i].strip_prefix("--set=").map(str::to_string)
-        };
-        if let Some(mut v) = value {
-            let depth = |s: &str| s.matches('[').count() as i64 - s.matches(']').count() as i64;
-            while depth(&v) > 0 && i + 1 < tokens.len() {
-                i += 1;
-                v.push(' ');
-                v.push_str(tokens[i]);
-            }
-            out.push(v);
-        }
-        i += 1;
-    }
-    out
-}
-
-/// Re-derives the scene from the file's `config` text and the `--set` overrides
-/// of its `command_line`.
+/// The scene facts `run` wrote at the root of a planar-impact run file. They are
+/// read, not re-derived from the file's scene text, so the reduction uses what the
+/// run used, whatever this build would make of the scene.
 fn scene_facts(f: &RunFile) -> Result<SceneFacts, String> {
     let file = f.path.display();
-    let text = f.attr_str("config").ok_or_else(|| format!("{file}: no root attribute `config` (the scene text)"))?;
-    let overrides = overrides_of(&f.attr_str("command_line").unwrap_or_default());
-    let label = format!("{file} (its scene)");
-    let base = f.attr_str("scene_path").and_then(|p| Path::new(&p).parent().map(Path::to_path_buf)).unwrap_or_default();
-    let scene = crate::scenes::parse_scene_in(&text, &label, &overrides, &base).map_err(|e| e.to_string())?;
-    let meso = scene.mesoscale.as_ref().ok_or_else(|| format!("{file}: not a planar-impact mesoscale run (its scene has no [impact] table)"))?;
-    let mut table: toml::Table = text.parse().map_err(|e| format!("{label}: {e}"))?;
-    for o in &overrides {
-        if let Some((k, v)) = o.split_once('=') {
-            crate::config::apply_override(&mut table, k.trim(), v.trim()).map_err(|e| format!("{label}: {e}"))?;
+    let missing = |name: &str| {
+        format!(
+            "{file}: no root attribute `{name}`: not a planar-impact run file, or one that predates the scene facts written at the root of run files \
+             (run its scene again to analyse it)"
+        )
+    };
+    let number = |name: &str| f.attr_f64(name).ok_or_else(|| missing(name));
+    let plate = |name: &str| {
+        let key = format!("plate_x_{name}");
+        match f.attr_f64s(&key).as_deref() {
+            Some(&[lo, hi]) => Ok([lo, hi]),
+            _ => Err(missing(&key)),
         }
-    }
-    let matrix_material = table.get("matrix").and_then(|m| m.get("material")).and_then(|m| m.as_str()).unwrap_or("dunite").to_string();
-    let sample_x = meso.plate("sample").map_or([f64::NAN; 2], |p| p.x);
-    let flyer_thickness = meso.plate("flyer").map_or(f64::NAN, |p| p.thickness());
+    };
+    let flyer = plate("flyer")?;
     Ok(SceneFacts {
-        velocity: meso.velocity,
-        matrix_material,
-        cppr: meso.cppr,
-        sample_x,
-        flyer_thickness,
-        shock_speed: meso.shock_speed,
-        release_speed: meso.release_speed,
+        velocity: number("impact_velocity")?,
+        matrix_material: f.attr_str("matrix_material").ok_or_else(|| missing("matrix_material"))?,
+        cppr: number("cppr")?,
+        sample_x: plate("sample")?,
+        flyer_thickness: flyer[1] - flyer[0],
+        shock_speed: number("shock_speed")?,
+        release_speed: number("release_speed")?,
     })
 }
 
