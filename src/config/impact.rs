@@ -3,7 +3,7 @@
 //! derived. The expansion itself is a problem generator, in `scenes/planar_impact.rs`,
 //! which also says how omitted thicknesses and the automatic end time are derived.
 
-use super::{Numerics, OutputSpec, StrengthSpec, TracerSpec};
+use super::{Numerics, OutputSpec, StrengthSpec, TimeSpec, TracerSpec};
 use serde::{Deserialize, Deserializer};
 
 /// A planar-impact mesoscale scene as written (SI: m, m/s, s).
@@ -30,7 +30,8 @@ pub struct PlanarImpactSpec {
     #[serde(default)]
     pub buffer: PlateSpec,
     #[serde(default)]
-    pub time: MesoTimeSpec,
+    /// `end` may be `"auto"` (the default) here.
+    pub time: TimeSpec<EndTime>,
     #[serde(default)]
     pub tracers: TracerSpec,
     #[serde(default)]
@@ -168,13 +169,22 @@ pub enum EndTime {
     Seconds(f64),
 }
 
+// Read through `deserialize_option` so that an omitted `time.end` is `Auto` (serde
+// hands a missing field to it as none): the one [`TimeSpec`] then serves ordinary
+// scenes, where `end` is required, and planar-impact ones alike.
 impl<'de> Deserialize<'de> for EndTime {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         struct V;
-        impl serde::de::Visitor<'_> for V {
+        impl<'de> serde::de::Visitor<'de> for V {
             type Value = EndTime;
             fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
                 f.write_str("a time in seconds or the string \"auto\"")
+            }
+            fn visit_none<E: serde::de::Error>(self) -> Result<EndTime, E> {
+                Ok(EndTime::Auto)
+            }
+            fn visit_some<D: Deserializer<'de>>(self, d: D) -> Result<EndTime, D::Error> {
+                d.deserialize_any(self)
             }
             fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<EndTime, E> {
                 Ok(EndTime::Seconds(v))
@@ -189,37 +199,13 @@ impl<'de> Deserialize<'de> for EndTime {
                 if v == "auto" { Ok(EndTime::Auto) } else { Err(E::custom(format!("value \"{v}\": give a time in seconds or \"auto\""))) }
             }
         }
-        d.deserialize_any(V)
+        d.deserialize_option(V)
     }
 }
 
-/// Time control of a mesoscale scene; as [`TimeSpec`] but `end` may be `"auto"`.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct MesoTimeSpec {
-    /// End time (s) or `"auto"`.
-    #[serde(default = "auto")]
-    pub end: EndTime,
-    #[serde(default = "super::default_cfl")]
-    pub cfl: f64,
-    #[serde(default = "super::default_growth")]
-    pub growth: f64,
-    pub dt_initial: Option<f64>,
-    pub dt_max: Option<f64>,
-    #[serde(default = "super::default_dt_floor")]
-    pub dt_min: f64,
-    #[serde(default = "super::default_dt_floor_relative")]
-    pub dt_min_relative: f64,
-    pub max_cycles: Option<u64>,
-}
-
-fn auto() -> EndTime {
-    EndTime::Auto
-}
-
-impl Default for MesoTimeSpec {
+impl Default for TimeSpec<EndTime> {
     fn default() -> Self {
-        Self {
+        TimeSpec {
             end: EndTime::Auto,
             cfl: super::default_cfl(),
             growth: super::default_growth(),
@@ -231,7 +217,6 @@ impl Default for MesoTimeSpec {
         }
     }
 }
-
 
 /// One plate of the stack.
 #[derive(Clone, Debug, PartialEq)]

@@ -192,12 +192,13 @@ pub struct GridSpec {
     pub origin: [f64; 2],
 }
 
-/// Time control.
+/// Time control. `End` is what `end` may be: seconds in a scene, seconds or
+/// `"auto"` ([`impact::EndTime`]) in a planar-impact scene.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
-pub struct TimeSpec {
+pub struct TimeSpec<End = f64> {
     /// Model end time (s).
-    pub end: f64,
+    pub end: End,
     /// Courant number of the CFL condition (0, 1).
     #[serde(default = "default_cfl")]
     pub cfl: f64,
@@ -219,6 +220,22 @@ pub struct TimeSpec {
     /// End the run after this many cycles even if `end` is not reached (a normal,
     /// complete end, e.g. for benchmarks; the final state is written).
     pub max_cycles: Option<u64>,
+}
+
+impl<End> TimeSpec<End> {
+    /// The same control with another end.
+    pub fn with_end<To>(&self, end: To) -> TimeSpec<To> {
+        TimeSpec {
+            end,
+            cfl: self.cfl,
+            growth: self.growth,
+            dt_initial: self.dt_initial,
+            dt_max: self.dt_max,
+            dt_min: self.dt_min,
+            dt_min_relative: self.dt_min_relative,
+            max_cycles: self.max_cycles,
+        }
+    }
 }
 
 fn default_cfl() -> f64 {

@@ -58,7 +58,7 @@ use super::waves::{flyer_for_duration, wave_speeds};
 use crate::config::impact::{EndTime, Mesoscale, PlanarImpactSpec, Plate};
 use crate::config::{
     Boundaries, BoundaryKind, BoundarySpec, Disk, EosSpec, GridSpec, InitialSpec, MaterialSpec, PorositySpec, Rect, RegionSpec, Scene, SceneError, StateSpec,
-    StrengthSpec, TimeSpec,
+    StrengthSpec,
 };
 
 /// Void cells left of the flyer (at least; the grid's rounding is added to them).
@@ -273,7 +273,6 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
         }
     }
 
-    let t = &spec.time;
     let mut output = spec.output.clone();
     // Snapshots while the front crosses the sample, at the expected times.
     let n = output.crossing_snapshots;
@@ -303,16 +302,7 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
         base_dir: base_dir.to_path_buf(),
         title: if spec.title.is_empty() { format!("Planar impact at {v} m/s, A_mi = {a_mi}, φ_mi = {}", m.porosity) } else { spec.title.clone() },
         grid: GridSpec { cells: [nx, ny], size: [x_hi - x_lo, width], origin: [x_lo, 0.0] },
-        time: TimeSpec {
-            end: end_time,
-            cfl: t.cfl,
-            growth: t.growth,
-            dt_initial: t.dt_initial,
-            dt_max: t.dt_max,
-            dt_min: t.dt_min,
-            dt_min_relative: t.dt_min_relative,
-            max_cycles: t.max_cycles,
-        },
+        time: spec.time.with_end(end_time),
         numerics: spec.numerics.clone(),
         boundary: Boundaries {
             x_low: BoundarySpec(BoundaryKind::Outflow),
