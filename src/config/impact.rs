@@ -3,7 +3,7 @@
 //! derived. The expansion itself is a problem generator, in `scenes/planar_impact.rs`,
 //! which also says how omitted thicknesses and the automatic end time are derived.
 
-use super::{Numerics, OutputSpec, StrengthSpec, TimeSpec, TracerSpec};
+use super::{Numerics, OutputSpec, PorositySpec, StrengthSpec, TimeSpec, TracerSpec};
 use serde::{Deserialize, Deserializer};
 
 /// A planar-impact mesoscale scene as written (SI: m, m/s, s).
@@ -69,6 +69,9 @@ pub struct SampleSpec {
 }
 
 /// The matrix: a porous solid (ε–α, docs/method.md §2 defaults) with matrix strength.
+/// The ε–α keys are those of a material's [`PorositySpec`], flat in `[matrix]` beside
+/// `material` (serde cannot flatten a struct that refuses unknown keys), with their
+/// defaults, and [`porosity_spec`](Self::porosity_spec) gathers them.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct MatrixSpec {
@@ -80,16 +83,16 @@ pub struct MatrixSpec {
     #[serde(default = "default_porosity")]
     pub porosity: f64,
     /// ε–α compaction rate κ.
-    #[serde(default = "default_kappa")]
+    #[serde(default = "super::default_kappa")]
     pub kappa: f64,
     /// Volumetric strain at the onset of plastic compaction ε_e (< 0).
-    #[serde(default = "default_eps_e")]
+    #[serde(default = "super::default_eps_e")]
     pub eps_e: f64,
     /// Distension at the exponential → power-law transition α_x.
-    #[serde(default = "one_f64")]
+    #[serde(default = "super::one")]
     pub alpha_x: f64,
     /// Porous/solid elastic sound-speed ratio χ.
-    #[serde(default = "one_f64")]
+    #[serde(default = "super::one")]
     pub chi: f64,
     /// Strength overrides of the `matrix` preset (the melt temperature defaults to
     /// 1098 K for serpentine, 1373 K for dunite).
@@ -98,7 +101,22 @@ pub struct MatrixSpec {
 
 impl Default for MatrixSpec {
     fn default() -> Self {
-        Self { material: dunite(), porosity: default_porosity(), kappa: default_kappa(), eps_e: default_eps_e(), alpha_x: 1.0, chi: 1.0, strength: None }
+        Self {
+            material: dunite(),
+            porosity: default_porosity(),
+            kappa: super::default_kappa(),
+            eps_e: super::default_eps_e(),
+            alpha_x: 1.0,
+            chi: 1.0,
+            strength: None,
+        }
+    }
+}
+
+impl MatrixSpec {
+    /// The matrix's ε–α parameters at its initial porosity.
+    pub fn porosity_spec(&self) -> PorositySpec {
+        PorositySpec { porosity: self.porosity, kappa: self.kappa, eps_e: self.eps_e, alpha_x: self.alpha_x, chi: self.chi }
     }
 }
 
@@ -107,15 +125,6 @@ fn dunite() -> String {
 }
 fn default_porosity() -> f64 {
     0.7
-}
-fn default_kappa() -> f64 {
-    0.98
-}
-fn default_eps_e() -> f64 {
-    -1e-5
-}
-fn one_f64() -> f64 {
-    1.0
 }
 
 /// The chondrules: non-porous disks with chondrule strength.

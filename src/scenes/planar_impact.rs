@@ -57,7 +57,7 @@ use super::solid::initial_solid;
 use super::waves::{flyer_for_duration, wave_speeds};
 use crate::config::impact::{EndTime, Mesoscale, PlanarImpactSpec, Plate};
 use crate::config::{
-    Boundaries, BoundaryKind, BoundarySpec, Disk, EosSpec, GridSpec, InitialSpec, MaterialSpec, PorositySpec, Rect, RegionSpec, Scene, SceneError, StateSpec,
+    Boundaries, BoundaryKind, BoundarySpec, Disk, EosSpec, GridSpec, InitialSpec, MaterialSpec, Rect, RegionSpec, Scene, SceneError, StateSpec,
     StrengthSpec,
 };
 
@@ -92,11 +92,11 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
     let a_mi = spec.sample.matrix_abundance;
     check_fraction(file, "sample.matrix_abundance", a_mi, 0.0, 1.0, "matrix area / total area")?;
     let m = &spec.matrix;
-    let porosity = PorositySpec { porosity: m.porosity, kappa: m.kappa, eps_e: m.eps_e, alpha_x: m.alpha_x, chi: m.chi };
+    let porosity = m.porosity_spec();
     if !(m.porosity.is_finite() && (0.0..1.0).contains(&m.porosity)) {
         return Err(err("matrix.porosity", format!("value {}: must lie in [0, 1) (the initial pore volume fraction)", m.porosity)));
     }
-    crate::porosity::EpsAlpha::from_porosity(m.porosity, m.eps_e, m.kappa, m.alpha_x, m.chi).map_err(|e| err("matrix", e))?;
+    crate::porosity::EpsAlpha::from_porosity(porosity.porosity, porosity.eps_e, porosity.kappa, porosity.alpha_x, porosity.chi).map_err(|e| err("matrix", e))?;
     let [d_min, d_max] = spec.chondrules.diameter;
     if !(d_min.is_finite() && d_min > 0.0 && d_max.is_finite() && d_max >= d_min) {
         return Err(err("chondrules.diameter", format!("value [{d_min}, {d_max}] must be two positive diameters (m) with d_min ≤ d_max")));
@@ -141,7 +141,7 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
     let chondrule_table = crate::eos::library::load(&spec.chondrules.material, base_dir).map_err(|e| err("chondrules.material", e.to_string()))?;
     let phi_b_req = a_mi * m.porosity;
     let (u_s, c_l) =
-        wave_speeds(&matrix_table, phi_b_req, m, spec.impact.velocity, spec.numerics.compaction_thermal_strain).map_err(|e| err("impact.velocity", e))?;
+        wave_speeds(&matrix_table, phi_b_req, &porosity, spec.impact.velocity, spec.numerics.compaction_thermal_strain).map_err(|e| err("impact.velocity", e))?;
     let l_f = match (flyer_given, spec.sample.shock_duration) {
         (Some(_), Some(_)) => {
             return Err(err("sample.shock_duration", "give `sample.shock_duration` or `flyer.thickness`, not both: the duration sizes the flyer".into()));

@@ -2,7 +2,8 @@
 //! are in the docs of `scenes/planar_impact.rs`): they size the plates, set the
 //! automatic end time and the crossing snapshots, and are printed by `check`.
 
-use crate::config::impact::{MatrixSpec, Mesoscale};
+use crate::config::PorositySpec;
+use crate::config::impact::Mesoscale;
 
 /// Flyer thickness L_f (m) that gives a shock duration `d` (s) at X_s, the sample's
 /// far side, for shock speed `u` and Lagrangian release speed `c_l` (m/s): the release
@@ -36,9 +37,10 @@ impl Mesoscale {
 }
 
 /// Shock speed U and Lagrangian release speed c_L = c ρ/ρ_00 (m/s) of the symmetric
-/// impact at `v` into the matrix solid at bulk porosity `phi_b` (see
+/// impact at `v` into the matrix solid at bulk porosity `phi_b`, with the matrix's
+/// ε–α parameters `m` otherwise (see
 /// `scenes/planar_impact.rs`).
-pub fn wave_speeds(table: &crate::eos::table::TableEos, phi_b: f64, m: &MatrixSpec, v: f64, thermal_strain: bool) -> Result<(f64, f64), String> {
+pub fn wave_speeds(table: &crate::eos::table::TableEos, phi_b: f64, m: &PorositySpec, v: f64, thermal_strain: bool) -> Result<(f64, f64), String> {
     use crate::eos::EquationOfState;
     let model = crate::porosity::EpsAlpha::from_porosity(phi_b, m.eps_e, m.kappa, m.alpha_x, m.chi)?;
     let eos = crate::eos::Eos::Table(table.clone());
