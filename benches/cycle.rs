@@ -18,9 +18,9 @@
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use mesoshock::config::Scene;
-use mesoshock::scenes::load_scene;
 use mesoshock::hydro::Solver;
 use mesoshock::hydro::kernel::with_active_workers;
+use mesoshock::scenes::load_scene;
 use mesoshock::setup;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};

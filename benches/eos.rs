@@ -4,8 +4,8 @@
 //! Run: `cargo bench --bench eos`.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use mesoshock::scenes::parse_scene;
 use mesoshock::eos::library::load;
+use mesoshock::scenes::parse_scene;
 use mesoshock::setup;
 use rand::{RngExt, SeedableRng};
 use std::hint::black_box;

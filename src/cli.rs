@@ -2,9 +2,9 @@
 //! exit codes are in [`crate::error`].
 
 use crate::config::Scene;
-use crate::scenes::load_scene;
 use crate::error::*;
 use crate::run::{CheckpointOptions, RunOptions, install_signal_handlers, run_checkpointed};
+use crate::scenes::load_scene;
 use crate::setup;
 use clap::{Args, Parser, Subcommand};
 use std::path::{Path, PathBuf};

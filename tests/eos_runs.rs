@@ -4,10 +4,10 @@
 //! The real ANEOS table is the M-ANEOS dunite vendored under `data/maneos/`
 //! (data/SOURCES.md).
 
-use mesoshock::scenes::parse_scene_in;
 use mesoshock::eos::formats::{TableFormat, write_table};
 use mesoshock::eos::library::load_data;
 use mesoshock::hydro::Solver;
+use mesoshock::scenes::parse_scene_in;
 use mesoshock::setup;
 use std::path::Path;
 

@@ -9,9 +9,9 @@
 //! Case counts: `PROPTEST_CASES` (default 256 per property; the whole file runs in
 //! about 5 s in release on 2 cores).
 
-use mesoshock::scenes::parse_scene;
 use mesoshock::eos::formats::{antab, ours, sesame};
 use mesoshock::eos::table::{TableData, TableEos};
+use mesoshock::scenes::parse_scene;
 use proptest::prelude::*;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;

@@ -4,9 +4,9 @@
 #[path = "support/riemann.rs"]
 mod riemann;
 
-use mesoshock::scenes::parse_scene;
 use mesoshock::eos::EquationOfState;
 use mesoshock::hydro::Solver;
+use mesoshock::scenes::parse_scene;
 use mesoshock::setup;
 
 fn solver(text: &str, overrides: &[&str]) -> Solver {

@@ -2,8 +2,8 @@
 //! against `mesoshock hugoniot`, energy bookkeeping, elastic precursors and the HEL,
 //! and a strong disk in a weak porous matrix.
 
-use mesoshock::scenes::parse_scene;
 use mesoshock::hydro::Solver;
+use mesoshock::scenes::parse_scene;
 use mesoshock::setup;
 use std::process::Command;
 

@@ -1,7 +1,7 @@
 //! Conservation, symmetry and determinism of the hydro core.
 
-use mesoshock::scenes::parse_scene;
 use mesoshock::hydro::Solver;
+use mesoshock::scenes::parse_scene;
 use mesoshock::setup;
 
 /// A closed box (free-slip walls) with a 2D blast and a shear, so every stage works.

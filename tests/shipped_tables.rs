@@ -7,9 +7,9 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use mesoshock::config::EosSpec;
-use mesoshock::scenes::load_scene;
 use mesoshock::eos::formats::read_table;
 use mesoshock::eos::library::{self, ShippedFormat};
+use mesoshock::scenes::load_scene;
 
 const BIN: &str = env!("CARGO_BIN_EXE_mesoshock");
 

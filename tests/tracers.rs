@@ -2,8 +2,8 @@
 //! material-flux method keeps tracers in their own material through the shock
 //! compaction of a porous matrix around chondrules (docs/method.md §4).
 
-use mesoshock::scenes::parse_scene;
 use mesoshock::hydro::Solver;
+use mesoshock::scenes::parse_scene;
 use mesoshock::setup;
 use mesoshock::tracers::{Motion, Tracers};
 

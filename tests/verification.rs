@@ -1,8 +1,8 @@
 //! Verification against exact solutions: cylindrical Noh, cylindrical Sedov and a
 //! Mie–Grüneisen flyer-plate impact; plus conservation in a closed box.
 
-use mesoshock::scenes::load_scene;
 use mesoshock::hydro::Solver;
+use mesoshock::scenes::load_scene;
 use mesoshock::setup;
 use std::path::PathBuf;
 

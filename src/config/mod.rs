@@ -90,7 +90,6 @@ option_enum! {
     }
 }
 
-
 /// A whole scene. All quantities SI: m, kg, s, Pa, J/kg, K.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]

@@ -57,8 +57,7 @@ use super::solid::initial_solid;
 use super::waves::{flyer_for_duration, wave_speeds};
 use crate::config::impact::{EndTime, Mesoscale, PlanarImpactSpec, Plate};
 use crate::config::{
-    Boundaries, BoundaryKind, BoundarySpec, Disk, EosSpec, GridSpec, InitialSpec, MaterialSpec, Rect, RegionSpec, Scene, SceneError, StateSpec,
-    StrengthSpec,
+    Boundaries, BoundaryKind, BoundarySpec, Disk, EosSpec, GridSpec, InitialSpec, MaterialSpec, Rect, RegionSpec, Scene, SceneError, StateSpec, StrengthSpec,
 };
 
 /// Void cells left of the flyer (at least; the grid's rounding is added to them).
@@ -96,7 +95,7 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
     if !(m.porosity.is_finite() && (0.0..1.0).contains(&m.porosity)) {
         return Err(err("matrix.porosity", format!("value {}: must lie in [0, 1) (the initial pore volume fraction)", m.porosity)));
     }
-    crate::porosity::EpsAlpha::from_porosity(porosity.porosity, porosity.eps_e, porosity.kappa, porosity.alpha_x, porosity.chi).map_err(|e| err("matrix", e))?;
+    crate::porosity::EpsAlpha::from_porosity(m.porosity, m.eps_e, m.kappa, m.alpha_x, m.chi).map_err(|e| err("matrix", e))?;
     let [d_min, d_max] = spec.chondrules.diameter;
     if !(d_min.is_finite() && d_min > 0.0 && d_max.is_finite() && d_max >= d_min) {
         return Err(err("chondrules.diameter", format!("value [{d_min}, {d_max}] must be two positive diameters (m) with d_min ≤ d_max")));
@@ -140,8 +139,8 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
     let matrix_table = crate::eos::library::load(&m.material, base_dir).map_err(|e| err("matrix.material", e.to_string()))?;
     let chondrule_table = crate::eos::library::load(&spec.chondrules.material, base_dir).map_err(|e| err("chondrules.material", e.to_string()))?;
     let phi_b_req = a_mi * m.porosity;
-    let (u_s, c_l) =
-        wave_speeds(&matrix_table, phi_b_req, &porosity, spec.impact.velocity, spec.numerics.compaction_thermal_strain).map_err(|e| err("impact.velocity", e))?;
+    let (u_s, c_l) = wave_speeds(&matrix_table, phi_b_req, &porosity, spec.impact.velocity, spec.numerics.compaction_thermal_strain)
+        .map_err(|e| err("impact.velocity", e))?;
     let l_f = match (flyer_given, spec.sample.shock_duration) {
         (Some(_), Some(_)) => {
             return Err(err("sample.shock_duration", "give `sample.shock_duration` or `flyer.thickness`, not both: the duration sizes the flyer".into()));
@@ -188,17 +187,12 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
         Plate { name: "sample", x: [l_c, x_s], derived: sample_given.is_none(), matrix_abundance: 0.0, replaced: 0 },
         Plate { name: "buffer", x: [x_s, x_hi], derived: buffer_given.is_none(), matrix_abundance: 0.0, replaced: 0 },
     ];
-    let packing = pack(&PackRequest {
-        plates: plates.iter().map(|p| (p.name, p.x)).collect(),
-        width,
-        diameter: [d_min, d_max],
-        matrix_abundance: a_mi,
-        seed: spec.seed,
-    })
-    .map_err(|e| match e.thin_plate {
-        Some(plate) => err(&format!("{plate}.thickness"), e.message),
-        None => err("sample.matrix_abundance", e.message),
-    })?;
+    let packing =
+        pack(&PackRequest { plates: plates.iter().map(|p| (p.name, p.x)).collect(), width, diameter: [d_min, d_max], matrix_abundance: a_mi, seed: spec.seed })
+            .map_err(|e| match e.thin_plate {
+                Some(plate) => err(&format!("{plate}.thickness"), e.message),
+                None => err("sample.matrix_abundance", e.message),
+            })?;
     for (k, p) in plates.iter_mut().enumerate() {
         p.matrix_abundance = packing.matrix_abundance[k];
         p.replaced = packing.replaced[k];
@@ -251,7 +245,8 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
         }
     };
     let v = spec.impact.velocity;
-    let void = StateSpec { material: crate::config::VOID.into(), density: None, pressure: None, internal_energy: None, velocity: [0.0, 0.0], radial_velocity: None };
+    let void =
+        StateSpec { material: crate::config::VOID.into(), density: None, pressure: None, internal_energy: None, velocity: [0.0, 0.0], radial_velocity: None };
     let y_all = [-width, 2.0 * width];
     let mut regions = vec![
         RegionSpec { rect: Some(Rect { x: [-l_f, 0.0], y: y_all }), half_plane: None, disk: None, state: state("matrix", v) },

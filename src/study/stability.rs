@@ -37,10 +37,10 @@
 //! doubles the resolution and the end time and enlarges the planar plates.
 
 use crate::config::{Scene, SceneError};
-use crate::scenes::parse_scene;
 use crate::eos::{Eos, EquationOfState};
 use crate::hydro::Solver;
 use crate::hydro::materials::F_EPS;
+use crate::scenes::parse_scene;
 use clap::{Args, ValueEnum};
 use std::fmt::Write as _;
 use std::time::Instant;
