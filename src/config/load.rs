@@ -210,6 +210,15 @@ pressure = 1.0
     }
 
     #[test]
+    fn a_planar_impact_scene_is_left_to_the_scenes_layer() {
+        let text = "[impact]\nvelocity = 1000.0\n[sample]\nmatrix_abundance = 0.5\nwidth = 2e-3\n";
+        assert!(matches!(parse_spec(text, "p.toml", &[]), Ok(SceneSpec::PlanarImpact(_))));
+        let e = parse_scene(text, "p.toml", &[]).unwrap_err();
+        assert_eq!(e.key.as_deref(), Some("impact"));
+        assert!(e.message.contains("scenes::parse_scene"), "{e}");
+    }
+
+    #[test]
     fn unknown_eos_type_suggests() {
         let text = MINIMAL.replace("ideal_gas", "ideal_gass");
         let e = parse_scene(&text, "m.toml", &[]).unwrap_err();
