@@ -6,9 +6,10 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use mesoshock::config::{EosSpec, load_scene};
+use mesoshock::config::EosSpec;
 use mesoshock::eos::formats::read_table;
 use mesoshock::eos::library::{self, ShippedFormat};
+use mesoshock::scenes::load_scene;
 
 const BIN: &str = env!("CARGO_BIN_EXE_mesoshock");
 

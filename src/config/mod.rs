@@ -6,17 +6,89 @@
 //! the file, the key path, the offending value and what is allowed.
 
 mod boundary;
+pub mod impact;
 mod load;
 mod overrides;
-pub mod planar_impact;
 mod validate;
 
 pub use boundary::{BoundaryKind, BoundarySpec};
-pub use load::{SceneError, load_scene, parse_scene, parse_scene_in};
+pub use impact::{Inclusion, Mesoscale, Plate};
+pub use load::{SceneError, SceneSpec, finish, parse_scene, parse_spec, read_scene_text};
 pub use overrides::apply_override;
-pub use planar_impact::{Inclusion, Mesoscale, Plate};
 
 use serde::Deserialize;
+
+/// A scene option spelled as a string in the file: a serde enum with those
+/// spellings, whose unknown values serde refuses with the key path, the value and
+/// the allowed spellings. `Debug` and `Display` print the spelling, as the options'
+/// former `String`s did, so a checkpoint's scene hash (taken over `Debug`) is
+/// unchanged.
+macro_rules! option_enum {
+    ($(#[$m:meta])* $name:ident { $($(#[$vm:meta])* $variant:ident = $spelling:literal),+ $(,)? }) => {
+        $(#[$m])*
+        #[derive(Clone, Copy, Default, Deserialize, PartialEq, Eq)]
+        pub enum $name {
+            $($(#[$vm])* #[serde(rename = $spelling)] $variant),+
+        }
+
+        impl $name {
+            /// The spelling in a scene file.
+            pub fn as_str(self) -> &'static str {
+                match self {
+                    $(Self::$variant => $spelling),+
+                }
+            }
+        }
+
+        impl std::fmt::Debug for $name {
+            fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                std::fmt::Debug::fmt(self.as_str(), f)
+            }
+        }
+
+        impl std::fmt::Display for $name {
+            fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str(self.as_str())
+            }
+        }
+    };
+}
+
+option_enum! {
+    /// `tracers.method` (see [`TracerSpec::method`]).
+    TracerMethod {
+        #[default]
+        Material = "material",
+        Velocity = "velocity",
+    }
+}
+
+option_enum! {
+    /// `numerics.first_sweep` (see [`Numerics::first_sweep`]).
+    SweepAxis {
+        #[default]
+        X = "x",
+        Y = "y",
+    }
+}
+
+option_enum! {
+    /// `numerics.interface` (see [`Numerics::interface`]).
+    Interface {
+        #[default]
+        Plic = "plic",
+        DonorCell = "donor_cell",
+    }
+}
+
+option_enum! {
+    /// `numerics.mixed_cell_closure` (see [`Numerics::mixed_cell_closure`]).
+    MixedCellClosure {
+        #[default]
+        EqualStrain = "equal_strain",
+        PressureRelaxation = "pressure_relaxation",
+    }
+}
 
 /// A whole scene. All quantities SI: m, kg, s, Pa, J/kg, K.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
@@ -47,6 +119,20 @@ pub struct Scene {
     pub mesoscale: Option<Mesoscale>,
 }
 
+impl Scene {
+    /// Whether the scene needs the per-material machinery: several materials, void,
+    /// tracers, or a porous or strong material (whose history variables live per
+    /// material).
+    pub fn is_multi_material(&self) -> bool {
+        let void = |st: &StateSpec| st.material == VOID;
+        self.materials.len() > 1
+            || self.tracers.is_some()
+            || self.materials.iter().any(|m| m.porosity.is_some() || m.strength.is_some())
+            || void(&self.initial.background)
+            || self.initial.regions.iter().any(|r| void(&r.state))
+    }
+}
+
 /// Lagrangian tracers (docs/method.md §4): `[tracers]` in a scene, `tracers.*` in a
 /// planar-impact scene (where they are on by default).
 #[derive(Clone, Debug, Deserialize, PartialEq)]
@@ -54,8 +140,8 @@ pub struct Scene {
 pub struct TracerSpec {
     /// `"material"` (material-flux motion, docs/method.md §4.2; the default) or
     /// `"velocity"` (bilinear node velocity).
-    #[serde(default = "default_tracer_method")]
-    pub method: String,
+    #[serde(default)]
+    pub method: TracerMethod,
     /// Lattice spacing [sx, sy] (m); default one tracer per cell, at its centre.
     #[serde(default)]
     pub spacing: Option<[f64; 2]>,
@@ -84,12 +170,8 @@ pub enum TracerRecord {
 
 impl Default for TracerSpec {
     fn default() -> Self {
-        Self { method: default_tracer_method(), spacing: None, sample_every: default_sample_every(), record: TracerRecord::Material, record_viscosity: false }
+        Self { method: TracerMethod::Material, spacing: None, sample_every: default_sample_every(), record: TracerRecord::Material, record_viscosity: false }
     }
-}
-
-fn default_tracer_method() -> String {
-    "material".into()
 }
 
 fn default_sample_every() -> u64 {
@@ -109,12 +191,13 @@ pub struct GridSpec {
     pub origin: [f64; 2],
 }
 
-/// Time control.
+/// Time control. `End` is what `end` may be: seconds in a scene, seconds or
+/// `"auto"` ([`impact::EndTime`]) in a planar-impact scene.
 #[derive(Clone, Debug, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
-pub struct TimeSpec {
+pub struct TimeSpec<End = f64> {
     /// Model end time (s).
-    pub end: f64,
+    pub end: End,
     /// Courant number of the CFL condition (0, 1).
     #[serde(default = "default_cfl")]
     pub cfl: f64,
@@ -136,6 +219,22 @@ pub struct TimeSpec {
     /// End the run after this many cycles even if `end` is not reached (a normal,
     /// complete end, e.g. for benchmarks; the final state is written).
     pub max_cycles: Option<u64>,
+}
+
+impl<End> TimeSpec<End> {
+    /// The same control with another end.
+    pub fn with_end<To>(&self, end: To) -> TimeSpec<To> {
+        TimeSpec {
+            end,
+            cfl: self.cfl,
+            growth: self.growth,
+            dt_initial: self.dt_initial,
+            dt_max: self.dt_max,
+            dt_min: self.dt_min,
+            dt_min_relative: self.dt_min_relative,
+            max_cycles: self.max_cycles,
+        }
+    }
 }
 
 fn default_cfl() -> f64 {
@@ -169,8 +268,8 @@ pub struct Numerics {
     pub init_subsamples: u32,
     /// Axis of the first remap sweep on the first cycle, `"x"` or `"y"`; the order
     /// alternates every cycle. Swap it when transposing a scene.
-    #[serde(default = "default_sweep")]
-    pub first_sweep: String,
+    #[serde(default)]
+    pub first_sweep: SweepAxis,
     /// Return the kinetic energy the momentum remap dissipates to the cells as
     /// internal energy (DeBar fix), so the remap conserves total energy.
     #[serde(default = "yes")]
@@ -178,13 +277,13 @@ pub struct Numerics {
     /// Material fluxes out of mixed cells: `"plic"` (Youngs interface
     /// reconstruction, sharp) or `"donor_cell"` (donor volume fractions, diffusive;
     /// for comparison).
-    #[serde(default = "default_interface")]
-    pub interface: String,
+    #[serde(default)]
+    pub interface: Interface,
     /// Mixed-cell closure: `"equal_strain"` (every material of a cell takes the same
     /// volumetric strain) or `"pressure_relaxation"` (then relaxed towards a common
     /// pressure, docs/physics.md §2.3 (b)).
-    #[serde(default = "default_closure")]
-    pub mixed_cell_closure: String,
+    #[serde(default)]
+    pub mixed_cell_closure: MixedCellClosure,
     /// Which pressure the materials of a void-free mixed cell work against in the
     /// Lagrangian step: `"material"` (each its own, the default) or `"cell"` (the
     /// cell's partial pressure, as SALEc-2D does).
@@ -223,20 +322,8 @@ pub enum MixedCellWork {
     Cell,
 }
 
-fn default_closure() -> String {
-    "equal_strain".into()
-}
-
-fn default_interface() -> String {
-    "plic".into()
-}
-
 fn yes() -> bool {
     true
-}
-
-fn default_sweep() -> String {
-    "x".into()
 }
 
 fn default_avis() -> f64 {
@@ -256,10 +343,10 @@ impl Default for Numerics {
             viscosity_quadratic: default_avis2(),
             hourglass: 0.0,
             init_subsamples: default_subsamples(),
-            first_sweep: default_sweep(),
+            first_sweep: SweepAxis::X,
             remap_ke_fix: true,
-            interface: default_interface(),
-            mixed_cell_closure: default_closure(),
+            interface: Interface::Plic,
+            mixed_cell_closure: MixedCellClosure::EqualStrain,
             mixed_cell_work: MixedCellWork::Material,
             compaction_thermal_strain: true,
             viscosity_sound_speed: ViscositySoundSpeed::Bulk,
@@ -557,4 +644,4 @@ impl Default for OutputSpec {
     }
 }
 
-pub use validate::{strength_params, validate};
+pub use validate::{MAX_CELLS, strength_params, validate};

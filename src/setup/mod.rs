@@ -2,15 +2,13 @@
 //! Set-ups are separate from the solver: nothing here runs a cycle.
 
 use crate::bvals::Boundaries;
-use crate::config::{EosSpec, Scene, StateSpec};
+use crate::config::{EosSpec, Interface, MixedCellClosure, Scene, StateSpec, SweepAxis, TracerMethod};
 use crate::eos::{Eos, EquationOfState, IdealGas, MieGruneisen, StiffenedGas, Tillotson, tillotson::TillotsonParams};
 use crate::grid::Grid;
 use crate::hydro::materials::MaterialState;
 use crate::hydro::{Direction, Params, Solver};
 use crate::state::State;
 use crate::tracers::{Motion, Tracers};
-
-pub mod inclusions;
 
 /// The grid a scene asks for.
 pub fn grid(scene: &Scene) -> Grid {
@@ -53,7 +51,10 @@ pub fn params(scene: &Scene) -> Params {
         viscosity_linear: n.viscosity_linear,
         viscosity_quadratic: n.viscosity_quadratic,
         hourglass: n.hourglass,
-        first_sweep: if n.first_sweep == "y" { Direction::Y } else { Direction::X },
+        first_sweep: match n.first_sweep {
+            SweepAxis::X => Direction::X,
+            SweepAxis::Y => Direction::Y,
+        },
         remap_ke_fix: n.remap_ke_fix,
         viscosity_bulk_sound: n.viscosity_sound_speed == crate::config::ViscositySoundSpeed::Bulk,
     }
@@ -193,17 +194,6 @@ fn material_index(scene: &Scene, spec: &StateSpec) -> Option<usize> {
     scene.materials.iter().position(|m| m.name == spec.material)
 }
 
-/// Whether a scene needs the per-material machinery: several materials, void, or a
-/// porous or strong material (whose history variables live per material).
-pub fn is_multi_material(scene: &Scene) -> bool {
-    let void = |st: &StateSpec| st.material == crate::config::VOID;
-    scene.materials.len() > 1
-        || scene.tracers.is_some()
-        || scene.materials.iter().any(|m| m.porosity.is_some() || m.strength.is_some())
-        || void(&scene.initial.background)
-        || scene.initial.regions.iter().any(|r| void(&r.state))
-}
-
 /// Initial distension of each material (1 for non-porous ones).
 fn initial_distension(scene: &Scene) -> Vec<f64> {
     scene.materials.iter().map(|m| m.porosity.as_ref().map_or(1.0, |p| 1.0 / (1.0 - p.porosity))).collect()
@@ -252,16 +242,19 @@ pub fn initial_state(scene: &Scene, g: &Grid, eos: &[Eos]) -> (State, Option<Mat
     let mut st = State::new(g.clone());
     let n = scene.numerics.init_subsamples as usize;
     let cnt = (n * n) as f64;
-    let multi = is_multi_material(scene);
+    let multi = scene.is_multi_material();
     let alpha0 = initial_distension(scene);
     let index = RegionIndex::new(scene, g);
     let mut mats = multi.then(|| {
         let names = scene.materials.iter().map(|m| m.name.clone()).collect();
         let pmin = scene.materials.iter().map(|m| m.min_pressure).collect();
         let mut ms = MaterialState::new(g, names, eos.to_vec(), pmin);
-        ms.plic = scene.numerics.interface == "plic";
+        ms.plic = scene.numerics.interface == Interface::Plic;
         ms.cell_work = scene.numerics.mixed_cell_work == crate::config::MixedCellWork::Cell;
-        ms.relax_iterations = if scene.numerics.mixed_cell_closure == "pressure_relaxation" { 3 } else { 0 };
+        ms.relax_iterations = match scene.numerics.mixed_cell_closure {
+            MixedCellClosure::EqualStrain => 0,
+            MixedCellClosure::PressureRelaxation => 3,
+        };
         for (m, spec) in scene.materials.iter().enumerate() {
             if let Some(ps) = &spec.porosity {
                 ms.set_porous(g, m, porosity_model(ps));
@@ -351,7 +344,10 @@ pub fn solver(scene: &Scene) -> Solver {
     let (state, mats) = initial_state(scene, &g, &eos);
     let mut solver = Solver::new(state, eos[0].clone(), mats, Boundaries::from_scene(&scene.boundary), params(scene));
     if let Some(spec) = &scene.tracers {
-        let motion = if spec.method == "velocity" { Motion::Velocity } else { Motion::Material };
+        let motion = match spec.method {
+            TracerMethod::Material => Motion::Material,
+            TracerMethod::Velocity => Motion::Velocity,
+        };
         let mats = solver.materials.as_ref().expect("a scene with tracers runs the per-material path");
         let plates = scene.mesoscale.as_ref().map(|m| m.plates.clone()).unwrap_or_default();
         let plate_of = |x: f64, _y: f64| plates.iter().position(|p| x >= p.x[0] && x < p.x[1]).map_or(0, |n| n as u8 + 1);
@@ -364,6 +360,20 @@ pub fn solver(scene: &Scene) -> Solver {
         solver.set_tracers(tracers);
     }
     solver
+}
+
+/// Model times of snapshots: 0, the listed times, the interval multiples, and the end.
+pub fn output_times(scene: &Scene) -> Vec<f64> {
+    let end = scene.time.end;
+    let mut t = vec![0.0, end];
+    t.extend(scene.output.times.iter().copied());
+    if let Some(dt) = scene.output.interval {
+        let n = (end / dt).floor() as u64;
+        t.extend((1..=n).map(|k| k as f64 * dt).filter(|&x| x < end));
+    }
+    t.sort_by(f64::total_cmp);
+    t.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * end);
+    t
 }
 
 /// Names of the tracer plate indices of a scene: "none" (0), then its plates.
@@ -406,7 +416,7 @@ pub fn describe(scene: &Scene, file: &str) -> String {
         "time       end {:.4e} s, CFL {}, growth ≤ {}×; initial stable Δt {:.4e} s (cell {:?}), {est}",
         scene.time.end, scene.time.cfl, scene.time.growth, dt, cell
     );
-    let times = crate::run::output_times(scene);
+    let times = output_times(scene);
     let _ =
         writeln!(o, "output     {} snapshots (t = 0 … {:.4e} s), diagnostics every {} cycle(s)", times.len(), scene.time.end, scene.output.diagnostics_every);
     let bytes = solver.memory_bytes() as f64;
@@ -457,7 +467,7 @@ fn describe_mesoscale(o: &mut String, m: &crate::config::Mesoscale, g: &Grid) {
         "end time   {:.4e} s ({})",
         m.end_time,
         if m.end_time_auto {
-            format!("auto: {} (L_f/U + (L_f + L_c + L_s)/c_L), the flyer's rear release past the sample", crate::config::planar_impact::SPEED_MARGIN)
+            format!("auto: {} (L_f/U + (L_f + L_c + L_s)/c_L), the flyer's rear release past the sample", crate::scenes::planar_impact::SPEED_MARGIN)
         } else {
             "given".into()
         }
@@ -506,13 +516,13 @@ mod tests {
         files.push(dir.join("planar_dunite_serpentine.toml"));
         files.sort();
         for f in &files {
-            let (mut scene, _) = crate::config::load_scene(f, &[]).unwrap();
+            let (mut scene, _) = crate::scenes::load_scene(f, &[]).unwrap();
             // Coarser grids keep the test fast; the lookup does not depend on the size.
             let [nx, ny] = scene.grid.cells;
             scene.grid.cells = [nx.min(120), ny.min(120)];
             assert_index_matches(&scene);
         }
-        let (scene, _) = crate::config::load_scene(&dir.join("reference.toml"), &["resolution.cppr=3".into()]).unwrap();
+        let (scene, _) = crate::scenes::load_scene(&dir.join("reference.toml"), &["resolution.cppr=3".into()]).unwrap();
         assert!(scene.initial.regions.len() > 50);
         assert_index_matches(&scene);
     }
