@@ -111,12 +111,6 @@ fn fail(path: &Path, reason: impl Into<String>) -> CheckpointError {
     CheckpointError { path: path.to_path_buf(), reason: reason.into() }
 }
 
-/// Stand-in equation of state of a solver just read from a checkpoint, replaced by
-/// the scene's own before the solver runs (NaN parameters, so a slip shows at once).
-pub fn unrestored_eos() -> Eos {
-    Eos::IdealGas(crate::eos::IdealGas { gamma: f64::NAN, cv: f64::NAN })
-}
-
 /// SHA-256 of the scene as the run uses it. The directory it was read from is left
 /// out (a restart may name the scene by another path); table contents are hashed
 /// separately by [`tables_hash`].

@@ -1,7 +1,7 @@
 //! The cycle as it runs: observing a run (its pressure, its stable step) changes
 //! nothing of it.
 
-use mesoshock::config::parse_scene;
+use mesoshock::scenes::parse_scene;
 use mesoshock::hydro::Solver;
 use mesoshock::setup;
 

@@ -68,6 +68,12 @@ pub enum Eos {
 }
 
 impl Eos {
+    /// Stand-in of a solver just read from a checkpoint, replaced by the scene's own
+    /// before the solver runs (NaN parameters, so a slip shows at once).
+    pub fn unrestored() -> Eos {
+        Eos::IdealGas(IdealGas { gamma: f64::NAN, cv: f64::NAN })
+    }
+
     /// Clamps counted by a tabular EOS (None for analytic models).
     pub fn clamps(&self) -> Option<table::ClampCounts> {
         match self {

@@ -379,7 +379,7 @@ pub struct Solver {
     pub state: State,
     pub ws: Workspace,
     /// Not in a checkpoint: rebuilt from the scene, whose hash the checkpoint holds.
-    #[serde(skip, default = "crate::checkpoint::unrestored_eos")]
+    #[serde(skip, default = "crate::eos::Eos::unrestored")]
     pub eos: Eos,
     /// Per-material fields, present when the scene has several materials or void.
     pub materials: Option<MaterialState>,

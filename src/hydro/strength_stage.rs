@@ -193,7 +193,7 @@ impl StressState {
 
 #[cfg(test)]
 mod tests {
-    use crate::config::parse_scene;
+    use crate::scenes::parse_scene;
     use crate::hydro::Solver;
 
     /// A strong flyer whose back face is an outflow boundary: matter enters the grid
