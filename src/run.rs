@@ -640,6 +640,13 @@ fn copy_run_file(from: &Path, to: &Path, force: bool) -> Result<(), OutputError>
         p.with_file_name(n)
     };
     let (src, dst) = (partial(from), partial(to));
+    // The same file by another spelling (`./run.h5` for `run.h5`): copying it onto
+    // itself would truncate it, so there is nothing to copy.
+    if let (Ok(a), Ok(b)) = (src.canonicalize(), dst.canonicalize()) {
+        if a == b {
+            return Ok(());
+        }
+    }
     for p in [to, dst.as_path()] {
         if p.exists() && !force {
             return Err(OutputError::Exists { path: p.to_path_buf() });

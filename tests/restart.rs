@@ -107,9 +107,11 @@ fn restart_continues_to_identical_bits() {
     assert_same_bits(&full, &d.join("copy.h5"));
 
     // Go on to cycle 260 (past the snapshot at 6e-7 s), then back to the checkpoint
-    // at 137 into the same file: the snapshot and tracer samples after 137 go.
+    // at 137 into the same file: the snapshot and tracer samples after 137 go. The
+    // file is named another way (`./part.h5`) with --force: it must be continued,
+    // not copied onto itself (which would truncate it).
     ok(&mesoshock(d, &["--restart", "part.ckpt", "--checkpoint-every", "50", "--stop-at", "260"]));
-    ok(&mesoshock(d, &["--restart", "at137.ckpt", "--threads", "1"]));
+    ok(&mesoshock(d, &["--restart", "at137.ckpt", "-o", "./part.h5", "--force", "--threads", "1"]));
     assert_same_bits(&full, &d.join("part.h5"));
 }
 
