@@ -13,6 +13,8 @@ use std::path::Path;
 
 #[path = "support/refdata.rs"]
 mod refdata;
+#[path = "support/common.rs"]
+mod common;
 use refdata::vendored;
 
 /// Dunite flyer at 1 km/s onto dunite at rest, both on `table`.
@@ -49,10 +51,7 @@ state = {{ material = "flyer", density = 3320.0, pressure = 1.0e5, velocity = [1
 }
 
 fn same_bits(a: &Solver, b: &Solver) -> bool {
-    let (ma, mb) = (a.materials.as_ref().unwrap(), b.materials.as_ref().unwrap());
-    a.state.cycle == b.state.cycle
-        && ma.rho0.iter().chain(&ma.e0).zip(mb.rho0.iter().chain(&mb.e0)).all(|(x, y)| x.iter().zip(y.iter()).all(|(p, q)| p.to_bits() == q.to_bits()))
-        && a.state.xvel0.iter().zip(&b.state.xvel0).all(|(p, q)| p.to_bits() == q.to_bits())
+    a.state.cycle == b.state.cycle && common::state_bits(a) == common::state_bits(b)
 }
 
 #[test]

@@ -3,7 +3,10 @@
 //! Fourier-series equilibration time of a uniform segment, and the L²/κ0 scaling.
 
 use mesoshock::analysis::equilibrate::{Case, Layer, Rod, Settings, Weighting, equilibrate};
-use std::process::Command;
+
+#[path = "support/common.rs"]
+mod common;
+use common::mesoshock;
 
 /// erf(x) from its Taylor series (|x| < 3) or the asymptotic complement; accurate
 /// to ~1e-12 over the range used here.
@@ -138,10 +141,6 @@ fn bad_cases_are_errors() {
     }
 }
 
-fn mesoshock(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_mesoshock")).args(args).output().unwrap();
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
-}
 
 #[test]
 fn cli_reads_results_by_column_name_and_reports_errors() {

@@ -4,7 +4,10 @@
 use mesoshock::analysis::fit_compaction::{FitSettings, Observation, fit, predict};
 use mesoshock::eos::{Eos, library};
 use std::path::Path;
-use std::process::Command;
+
+#[path = "support/common.rs"]
+mod common;
+use common::mesoshock;
 
 fn dunite() -> Eos {
     Eos::Table(library::load("dunite", Path::new(".")).unwrap())
@@ -63,10 +66,6 @@ fn perturbed_data_give_a_finite_uncertainty() {
     assert!(f.cost > 1e-5);
 }
 
-fn mesoshock(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_mesoshock")).args(args).output().unwrap();
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
-}
 
 #[test]
 fn cli_fits_a_csv_and_reports_bad_input() {

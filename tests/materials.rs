@@ -3,18 +3,18 @@
 
 #[path = "support/riemann.rs"]
 mod riemann;
+#[path = "support/common.rs"]
+mod common;
 
 use mesoshock::eos::EquationOfState;
 use mesoshock::hydro::Solver;
-use mesoshock::scenes::parse_scene;
-use mesoshock::setup;
 
+/// `common::solver`, with extra overrides from `MAT_SET` (`;`-separated) for trying
+/// a case under other numerics by hand.
 fn solver(text: &str, overrides: &[&str]) -> Solver {
-    let mut ov: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    if let Ok(extra) = std::env::var("MAT_SET") {
-        ov.extend(extra.split(';').map(String::from));
-    }
-    setup::solver(&parse_scene(text, "test.toml", &ov).unwrap())
+    let extra = std::env::var("MAT_SET").unwrap_or_default();
+    let all: Vec<&str> = overrides.iter().copied().chain(extra.split(';').filter(|s| !s.is_empty())).collect();
+    common::solver(text, &all)
 }
 
 /// A disk (radius R, 20 cells per radius) of one gas in another at equal pressure,

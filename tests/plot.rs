@@ -4,6 +4,9 @@
 use mesoshock::plot::{Chart, Image, Series, save_tiled_png, tile};
 use std::path::Path;
 
+#[path = "support/common.rs"]
+mod common;
+
 const RED: [u8; 3] = [200, 0, 0];
 const BLUE: [u8; 3] = [0, 0, 200];
 const GREEN: [u8; 3] = [0, 160, 0];
@@ -230,8 +233,8 @@ fn bad_ranges_and_sizes_are_errors() {
 }
 
 fn mesoshock(args: &[&str]) -> (i32, String) {
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_mesoshock")).args(args).output().unwrap();
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into())
+    let (code, _, err) = common::mesoshock(args);
+    (code, err)
 }
 
 #[test]

@@ -3,13 +3,13 @@
 //! and a strong disk in a weak porous matrix.
 
 use mesoshock::hydro::Solver;
-use mesoshock::scenes::parse_scene;
 use mesoshock::setup;
 use std::process::Command;
 
-fn solver(text: &str) -> Solver {
-    setup::solver(&parse_scene(text, "test.toml", &[]).unwrap())
-}
+#[path = "support/common.rs"]
+mod common;
+use common::solver;
+
 
 /// `mesoshock hugoniot … --json` for a symmetric impact: (u_p, U_s, P, ρ, α, T).
 fn hugoniot_symmetric(v: f64, phi: f64, alpha_x: f64) -> (f64, f64, f64, f64, f64, f64) {
@@ -74,7 +74,7 @@ struct Shocked {
 /// Runs the column at piston speed `up`; `us_guess` (the Hugoniot's U_s) only sets
 /// when to measure: the front has run 3 and 5 mm.
 fn measure(up: f64, phi: f64, alpha_x: f64, strength: bool, us_guess: f64) -> Shocked {
-    let mut s = solver(&porous_column(up, phi, alpha_x, strength));
+    let mut s = solver(&porous_column(up, phi, alpha_x, strength), &[]);
     let g = s.state.grid.clone();
     let alpha0 = 1.0 / (1.0 - phi);
     let far = g.c(g.nx as isize - 5, 0);
@@ -296,7 +296,7 @@ fn longitudinal_stress(s: &mut Solver) -> Vec<f64> {
 /// `level` (Pa) between two times, and the grid).
 fn precursor_run(u: f64, level: impl Fn(f64) -> f64) -> (f64, f64, Vec<f64>, f64, f64, mesoshock::grid::Grid) {
     use mesoshock::strength::{StrengthParams, shear_modulus, yield_strength};
-    let mut s = solver(&strong_column(u));
+    let mut s = solver(&strong_column(u), &[]);
     let g = s.state.grid.clone();
     let _ = s.pressure();
     let m = s.materials.as_ref().unwrap();
@@ -429,7 +429,7 @@ fn a_strong_disk_in_a_porous_matrix_keeps_its_shape_at_low_speed() {
     for v in [750.0, 2000.0] {
         let up = 0.5 * v;
         let us = matrix.at_up(up).unwrap().us;
-        let mut s = solver(&disk_in_matrix(up));
+        let mut s = solver(&disk_in_matrix(up), &[]);
         let (a0, asp0) = area_and_aspect(&s, 1);
         // the shock meets the disk centre at 1.5 mm / U_s and leaves it 3 radii behind
         let t_end = (1.5e-3 + 0.75e-3 * us / (us - up)) / us;
@@ -485,7 +485,7 @@ pressure = 1.0e5
 fn stage_list_holds_only_what_the_materials_need() {
     let names = |extra: &str| -> Vec<&'static str> {
         let text = one_material(extra).replace("density = 1000.0\n", if extra.contains("porosity") { "" } else { "density = 3320.0\n" });
-        solver(&text).stages().iter().map(|s| s.name()).collect()
+        solver(&text, &[]).stages().iter().map(|s| s.name()).collect()
     };
     let hydro = names("");
     assert!(!hydro.contains(&"strength") && !hydro.contains(&"compaction") && !hydro.contains(&"void_nodes"), "{hydro:?}");

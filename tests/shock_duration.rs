@@ -5,7 +5,10 @@
 use hdf5_pure::{AttrValue, FileBuilder};
 use mesoshock::study::shock_duration::{Histories, bin, read_histories, shocks};
 use std::path::Path;
-use std::process::Command;
+
+#[path = "support/common.rs"]
+mod common;
+use common::mesoshock;
 
 const NT: usize = 100;
 const DT: f64 = 1e-7;
@@ -108,10 +111,6 @@ fn bin_statistics_are_exact() {
     assert!(four.iter().all(|b| b.count == 1 && b.peak_pressure.1 == 0.0));
 }
 
-fn mesoshock(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_mesoshock")).args(args).output().unwrap();
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
-}
 
 #[test]
 fn cli_filters_plates_writes_a_plot_and_reports_errors() {

@@ -1,26 +1,16 @@
 //! The cycle as it runs: observing a run (its pressure, its stable step) changes
 //! nothing of it.
 
-use mesoshock::scenes::parse_scene;
 use mesoshock::hydro::Solver;
-use mesoshock::setup;
+
+#[path = "support/common.rs"]
+mod common;
+use common::{shipped_solver as shipped, state_bits};
 
 /// The reference mesoscale scene, small: two tabular materials, porous matrix,
 /// strength with tension failure, tracers.
 fn reference_small() -> Solver {
-    let text = include_str!("../configs/reference.toml");
-    let sets = ["resolution.cppr=2.5", "sample.width=2e-3"].map(String::from);
-    setup::solver(&parse_scene(text, "reference.toml", &sets).unwrap())
-}
-
-/// Every level-0 field of the state, cell and per material, as raw bits.
-fn state_bits(s: &Solver) -> Vec<u64> {
-    let st = &s.state;
-    let mut fields: Vec<&Vec<f64>> = vec![&st.density0, &st.energy0, &st.xvel0, &st.yvel0];
-    if let Some(m) = &s.materials {
-        fields.extend(m.vf0.iter().chain(&m.rho0).chain(&m.e0).chain(&m.alpha0).chain(&m.epsv0));
-    }
-    fields.iter().flat_map(|f| f.iter().map(|x| x.to_bits())).collect()
+    shipped("configs/reference.toml", &["resolution.cppr=2.5", "sample.width=2e-3"])
 }
 
 #[test]
@@ -37,14 +27,6 @@ fn observing_a_run_does_not_change_it() {
     }
     assert_eq!(plain.state.cycle, watched.state.cycle);
     assert!(state_bits(&plain) == state_bits(&watched), "observed run differs from the unobserved one");
-}
-
-/// A shipped scene (path from the repository root) with overrides.
-fn shipped(path: &str, sets: &[&str]) -> Solver {
-    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
-    let text = std::fs::read_to_string(&file).unwrap();
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    setup::solver(&parse_scene(&text, path, &sets).unwrap())
 }
 
 fn names(s: &Solver) -> Vec<&'static str> {
@@ -133,9 +115,8 @@ fn the_cycle_runs_its_stage_list_and_nothing_else() {
 /// `mesoshock check` prints the list the cycle runs.
 #[test]
 fn check_prints_the_list_that_runs() {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     for (path, solver) in [("configs/verification/water_air.toml", shipped("configs/verification/water_air.toml", &[])), ("configs/bench/planar_porous.toml", shipped("configs/bench/planar_porous.toml", &[]))] {
-        let out = std::process::Command::new(env!("CARGO_BIN_EXE_mesoshock")).arg("check").arg(root.join(path)).output().unwrap();
+        let out = common::bin().arg("check").arg(common::repo(path)).output().unwrap();
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         let text = String::from_utf8_lossy(&out.stdout);
         let line = text.lines().find(|l| l.starts_with("stages")).expect("a stages line");

@@ -3,12 +3,14 @@
 //! compaction of a porous matrix around chondrules (docs/method.md §4).
 
 use mesoshock::hydro::Solver;
-use mesoshock::scenes::parse_scene;
 use mesoshock::setup;
 use mesoshock::tracers::{Motion, Tracers};
 
+#[path = "support/common.rs"]
+mod common;
+
 fn solver_with_tracers(text: &str, motion: Motion) -> Solver {
-    let mut s = setup::solver(&parse_scene(text, "test.toml", &[]).unwrap());
+    let mut s = common::solver(text, &[]);
     let g = s.state.grid.clone();
     let t = Tracers::place(&g, s.materials.as_ref().unwrap(), None, motion, |_, _| 0);
     s.set_tracers(t);
@@ -139,13 +141,7 @@ fn run_file_holds_tracer_table_histories_and_peaks() {
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_mesoshock")).arg("run").arg(&scene).args(["--quiet", "-o"]).arg(&out_path).output().unwrap();
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     let f = hdf5_reader::Hdf5File::open(&out_path).unwrap();
-    let read = |path: &str| -> Vec<f64> {
-        let ds = f.dataset(path).unwrap();
-        let n: usize = ds.shape().iter().product::<u64>() as usize;
-        let mut v = vec![0.0f64; n];
-        ds.read_into(&mut v).unwrap();
-        v
-    };
+    let read = |path: &str| common::read_f64(&f, path);
     let n = read("/tracers/x0").len();
     assert_eq!(n, 120 * 60, "one tracer per cell");
     let time = read("/tracers/history/time");
