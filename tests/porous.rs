@@ -210,7 +210,7 @@ fn a_homogeneous_cell_follows_the_eps_alpha_curve_loading_and_unloading() {
     let (phi, eps_e, kappa, alpha_x) = (0.7, -1e-5, 0.98, 1.06);
     let alpha0 = 1.0 / (1.0 - phi);
     let mut m = MaterialState::new(&g, vec!["matrix".into()], vec![eos], vec![None]);
-    m.set_porous(&g, 0, EpsAlpha::from_porosity(phi, eps_e, kappa, alpha_x, 1.0).unwrap());
+    m.set_porous(&g, 0, mesoshock::porosity::EpsAlpha::try_from(mesoshock::porosity::EpsAlphaSpec { porosity: phi, eps_e: eps_e, kappa: kappa, alpha_x: alpha_x, chi: 1.0 }).unwrap());
     let k = g.c(0, 0);
     let rho00 = 3320.0 / alpha0;
     let mut eps = 0.0f64;
@@ -422,7 +422,7 @@ fn a_strong_disk_in_a_porous_matrix_keeps_its_shape_at_low_speed() {
     let mut aspects = Vec::new();
     let matrix = mesoshock::analysis::Hugoniot::new(
         mesoshock::eos::Eos::Table(mesoshock::eos::library::load("dunite", std::path::Path::new(".")).unwrap()),
-        Some(mesoshock::porosity::EpsAlpha::from_porosity(0.7, -1e-5, 0.98, 1.0, 1.0).unwrap()),
+        Some(mesoshock::porosity::EpsAlpha::try_from(mesoshock::porosity::EpsAlphaSpec { porosity: 0.7, eps_e: -1e-5, kappa: 0.98, alpha_x: 1.0, chi: 1.0 }).unwrap()),
     )
     .unwrap()
     .with_thermal_strain();

@@ -25,7 +25,7 @@
 use crate::analysis::hugoniot::Hugoniot;
 use crate::analysis::results_table::{ResultsTable, Rows, Selection};
 use crate::eos::{Eos, library};
-use crate::porosity::EpsAlpha;
+use crate::porosity::{EpsAlpha, EpsAlphaSpec};
 use clap::Args;
 use std::path::{Path, PathBuf};
 
@@ -107,7 +107,7 @@ pub struct Fit {
 
 /// The symmetric-impact state of the mixture with these parameters.
 pub fn predict(eos: &Eos, phi_bi: f64, kappa: f64, alpha_x: f64, eps_e: f64, v_i: f64) -> Result<Prediction, String> {
-    let model = EpsAlpha::from_porosity(phi_bi, eps_e, kappa, alpha_x, 1.0)?;
+    let model = EpsAlpha::try_from(EpsAlphaSpec { porosity: phi_bi, eps_e: eps_e, kappa: kappa, alpha_x: alpha_x, chi: 1.0 })?;
     let h = Hugoniot::new(eos.clone(), Some(model))?;
     let p = h.symmetric_impact(v_i)?.target;
     Ok(Prediction { pressure: p.pressure, temperature: p.temperature, porosity: 1.0 - 1.0 / p.distension })
@@ -235,7 +235,7 @@ pub fn fit(eos: &Eos, obs: &[Observation], settings: FitSettings) -> Result<Fit,
     settings.check()?;
     let alpha_x_max = obs
         .iter()
-        .map(|o| EpsAlpha::from_porosity(o.phi_bi, settings.eps_e, 1.0, 1.0, 1.0).map(|m| m.alpha_e()))
+        .map(|o| EpsAlpha::try_from(EpsAlphaSpec { porosity: o.phi_bi, eps_e: settings.eps_e, kappa: 1.0, alpha_x: 1.0, chi: 1.0 }).map(|m| m.alpha_e()))
         .collect::<Result<Vec<_>, _>>()?
         .into_iter()
         .fold(f64::INFINITY, f64::min);

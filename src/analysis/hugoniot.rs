@@ -44,7 +44,7 @@
 //! holds exactly, and the scan takes the first sign change from the weak end.
 
 use crate::eos::{Eos, EquationOfState, library};
-use crate::porosity::EpsAlpha;
+use crate::porosity::{EpsAlpha, EpsAlphaSpec};
 use clap::{Args, ValueEnum};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -494,7 +494,7 @@ pub fn run(args: &HugoniotArgs) -> Result<String, String> {
     if !(args.chi.is_finite() && args.chi > 0.0 && args.chi <= 1.0) {
         return Err(format!("--chi {}: must lie in (0, 1]", args.chi));
     }
-    let model = EpsAlpha::from_porosity(phi0, args.eps_e, args.kappa, 1.0, args.chi).map_err(|e| format!("--porosity {phi0}: {e}"))?;
+    let model = EpsAlpha::try_from(EpsAlphaSpec { porosity: phi0, eps_e: args.eps_e, kappa: args.kappa, alpha_x: 1.0, chi: args.chi }).map_err(|e| format!("--porosity {phi0}: {e}"))?;
     let alpha_e = model.alpha_e();
     if !(args.alpha_x.is_finite() && args.alpha_x >= 1.0 && args.alpha_x <= alpha_e) {
         return Err(format!(
@@ -636,8 +636,8 @@ mod tests {
     #[test]
     fn porous_point_obeys_jump_conditions_and_curve() {
         for (m, up) in [
-            (EpsAlpha::from_porosity(0.6, -1e-5, 0.98, 1.0, 1.0).unwrap(), [50.0, 500.0, 1500.0, 5000.0]),
-            (EpsAlpha::from_porosity(0.5, -1e-3, 0.9, 1.1, 0.5).unwrap(), [1.0, 100.0, 1000.0, 3000.0]),
+            (EpsAlpha::try_from(EpsAlphaSpec { porosity: 0.6, eps_e: -1e-5, kappa: 0.98, alpha_x: 1.0, chi: 1.0 }).unwrap(), [50.0, 500.0, 1500.0, 5000.0]),
+            (EpsAlpha::try_from(EpsAlphaSpec { porosity: 0.5, eps_e: -1e-3, kappa: 0.9, alpha_x: 1.1, chi: 0.5 }).unwrap(), [1.0, 100.0, 1000.0, 3000.0]),
         ] {
             check_porous(&m, &up);
         }

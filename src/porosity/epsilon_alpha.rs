@@ -33,8 +33,8 @@
 /// through rounding.
 const ON_CURVE: f64 = 1e-12;
 
-/// Parameters of the ε–α model. Build with [`EpsAlpha::new`] or
-/// [`EpsAlpha::from_porosity`], which validate them.
+/// Parameters of the ε–α model. Build with [`EpsAlpha::new`] or from an
+/// [`EpsAlphaSpec`] (`EpsAlpha::try_from`), which validate them.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct EpsAlpha {
     /// Initial distension α_0 = 1/(1 − φ_0) ≥ 1 (iSALE `ALPHA0`; or the porosity φ_0).
@@ -70,15 +70,31 @@ pub fn pressure(solid_p: f64, alpha: f64) -> f64 {
     solid_p / alpha
 }
 
-impl EpsAlpha {
-    /// From the initial porosity φ_0 in [0, 1): α_0 = 1/(1 − φ_0). The other
-    /// parameters as in [`EpsAlpha::new`].
-    pub fn from_porosity(phi0: f64, eps_e: f64, kappa: f64, alpha_x: f64, chi: f64) -> Result<Self, String> {
+/// The model's parameters as a scene states them, by name (five numbers in a row
+/// are easy to swap): the initial porosity φ_0 in [0, 1), α_0 = 1/(1 − φ_0), and the
+/// others as in [`EpsAlpha`]. `EpsAlpha::try_from` validates them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EpsAlphaSpec {
+    pub porosity: f64,
+    pub eps_e: f64,
+    pub kappa: f64,
+    pub alpha_x: f64,
+    pub chi: f64,
+}
+
+impl TryFrom<EpsAlphaSpec> for EpsAlpha {
+    type Error = String;
+
+    fn try_from(s: EpsAlphaSpec) -> Result<Self, String> {
+        let phi0 = s.porosity;
         if !(phi0.is_finite() && (0.0..1.0).contains(&phi0)) {
             return Err(format!("porosity = {phi0}: must lie in [0, 1) (the initial pore volume fraction)"));
         }
-        Self::new(1.0 / (1.0 - phi0), eps_e, kappa, alpha_x, chi)
+        Self::new(1.0 / (1.0 - phi0), s.eps_e, s.kappa, s.alpha_x, s.chi)
     }
+}
+
+impl EpsAlpha {
 
     /// Validates and builds: α_0 ≥ 1, ε_e ≤ 0, κ > 0, χ in (0, 1], 1 ≤ α_x ≤ α_e.
     /// α_0 = 1 is a non-porous material (α stays 1; α_x must then be 1).
@@ -453,7 +469,7 @@ mod tests {
     use super::*;
 
     fn dunite_matrix(alpha_x: f64) -> EpsAlpha {
-        EpsAlpha::from_porosity(0.7, -1e-5, 0.98, alpha_x, 1.0).unwrap()
+        EpsAlpha::try_from(EpsAlphaSpec { porosity: 0.7, eps_e: -1e-5, kappa: 0.98, alpha_x: alpha_x, chi: 1.0 }).unwrap()
     }
 
     #[test]
@@ -699,9 +715,9 @@ mod tests {
 
     #[test]
     fn invalid_parameters_are_refused_with_reasons() {
-        let err = EpsAlpha::from_porosity(1.2, -1e-5, 0.98, 1.0, 1.0).unwrap_err();
+        let err = EpsAlpha::try_from(EpsAlphaSpec { porosity: 1.2, eps_e: -1e-5, kappa: 0.98, alpha_x: 1.0, chi: 1.0 }).unwrap_err();
         assert!(err.contains("porosity = 1.2") && err.contains("[0, 1)"), "{err}");
-        assert!(EpsAlpha::from_porosity(1.0, -1e-5, 0.98, 1.0, 1.0).is_err());
+        assert!(EpsAlpha::try_from(EpsAlphaSpec { porosity: 1.0, eps_e: -1e-5, kappa: 0.98, alpha_x: 1.0, chi: 1.0 }).is_err());
         assert!(EpsAlpha::new(0.9, -1e-5, 0.98, 1.0, 1.0).unwrap_err().contains("alpha0"));
         assert!(EpsAlpha::new(2.0, 1e-5, 0.98, 1.0, 1.0).unwrap_err().contains("eps_e (EPSE0) = 0.00001"));
         assert!(EpsAlpha::new(2.0, -1e-5, 0.0, 1.0, 1.0).unwrap_err().contains("kappa"));

@@ -14,7 +14,7 @@
 
 pub mod epsilon_alpha;
 
-pub use epsilon_alpha::EpsAlpha;
+pub use epsilon_alpha::{EpsAlpha, EpsAlphaSpec};
 
 use crate::eos::Eos;
 
