@@ -313,9 +313,9 @@ fn sample_tracers(w: &mut RunWriter, s: &Solver) -> Result<(), OutputError> {
     }
 }
 
-/// Clamped table lookups of the run's equations of state (each table counted once).
+/// Clamped table lookups of the run's equations of state (each set of counters once).
 fn solver_clamps(s: &Solver) -> u64 {
-    let mut seen: Vec<String> = Vec::new();
+    let mut seen: Vec<&crate::eos::table::TableEos> = Vec::new();
     let mut total = 0;
     let all: Vec<&crate::eos::Eos> = match &s.materials {
         Some(m) => m.eos.iter().collect(),
@@ -323,8 +323,8 @@ fn solver_clamps(s: &Solver) -> u64 {
     };
     for e in all {
         if let crate::eos::Eos::Table(t) = e {
-            if !seen.iter().any(|x| x == t.source()) {
-                seen.push(t.source().to_string());
+            if !seen.iter().any(|x| x.shares_clamps_with(t)) {
+                seen.push(t);
                 total += t.clamps().total();
             }
         }

@@ -3,8 +3,9 @@
 //! `mesoshock eos build`, and the vendored M-ANEOS `dunite-aneos` and
 //! `serpentine-aneos`) or a file.
 //! Loaded tables are cached by name or canonical path, so a scene that validates a
-//! table and the set-up that uses it parse it once, and all clones share one set of
-//! clamp counters.
+//! table and the set-up that uses it parse it once. The cache shares only the
+//! immutable table: every [`load`] gets clamp counters of its own, so that runs in one
+//! process (sweep jobs, tests) do not count each other's clamps.
 
 use super::formats::{self, antab, ours};
 use super::table::{TableData, TableEos, TableError, TableErrorKind};
@@ -141,7 +142,8 @@ fn cache() -> &'static Mutex<HashMap<String, TableEos>> {
     CACHE.get_or_init(|| Mutex::new(HashMap::new()))
 }
 
-/// Loads `spec`: a shipped table's name, or a path (relative to `base_dir`).
+/// Loads `spec`: a shipped table's name, or a path (relative to `base_dir`), with
+/// fresh clamp counters (shared by the clones of the result).
 pub fn load(spec: &str, base_dir: &Path) -> Result<TableEos, TableError> {
     let key;
     let builder: Box<dyn FnOnce() -> Result<TableEos, TableError>>;
@@ -163,10 +165,10 @@ pub fn load(spec: &str, base_dir: &Path) -> Result<TableEos, TableError> {
         builder = Box::new(move || TableEos::from_file(&path));
     }
     if let Some(t) = cache().lock().expect("table cache").get(&key) {
-        return Ok(t.clone());
+        return Ok(t.with_fresh_clamps());
     }
     let table = builder()?;
-    cache().lock().expect("table cache").insert(key, table.clone());
+    cache().lock().expect("table cache").insert(key, table.with_fresh_clamps());
     Ok(table)
 }
 
@@ -176,4 +178,31 @@ pub fn load_data(spec: &str) -> Result<TableData, TableError> {
         return s.data();
     }
     formats::read_table(Path::new(spec))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two loads of one shipped table share the parsed table but count their clamps
+    /// apart (as two runs in one process would); clones of one load count together.
+    #[test]
+    fn each_load_counts_its_own_clamps() {
+        let a = load("dunite", Path::new(".")).unwrap();
+        let b = load("dunite", Path::new(".")).unwrap();
+        let a2 = a.clone();
+        assert!(std::ptr::eq(a.data(), b.data()), "the cache shares the parsed table");
+        assert!(a.shares_clamps_with(&a2) && !a.shares_clamps_with(&b));
+        let (rho_max, e) = (*a.data().rho.last().unwrap(), a.data().e[0]);
+        let _ = a.state(2.0 * rho_max, e);
+        let _ = a2.state(2.0 * rho_max, e);
+        assert_eq!((a.clamps().rho_high, a2.clamps().rho_high), (2, 2));
+        assert_eq!(b.clamps().total(), 0);
+        let _ = b.state(2.0 * rho_max, e);
+        assert_eq!((a.clamps().rho_high, b.clamps().rho_high), (2, 1));
+        b.reset_clamps();
+        assert_eq!((a2.clamps().rho_high, b.clamps().total()), (2, 0));
+        let c = load("dunite", Path::new(".")).unwrap();
+        assert_eq!(c.clamps().total(), 0, "a later load starts from zero");
+    }
 }

@@ -42,10 +42,15 @@
 //! * `energy_from_pressure` with a pressure outside the isochore's range counts
 //!   `e_low` / `e_high` and returns the energy at the bounding temperature.
 //!
-//! The counters are `AtomicU64`s with `Relaxed` ordering, shared by all clones of a
-//! [`TableEos`] (the table itself sits behind an `Arc`), so lookups from rayon threads
-//! count safely; [`TableEos::clamps`] reads them and [`TableEos::reset_clamps`] zeroes
-//! them. NaN inputs give NaN outputs and are not counted.
+//! The counters are `AtomicU64`s with `Relaxed` ordering, so lookups from rayon threads
+//! count safely. They sit behind their own `Arc`, apart from the shared, immutable
+//! table: clones of a [`TableEos`] share them (the solver clones one material's EOS
+//! into several places, and all of them count for that material), while
+//! [`TableEos::with_fresh_clamps`] gives the same table with counters of its own
+//! (`eos::library::load` does this on every load, so that two runs in one process do
+//! not count each other's clamps). [`TableEos::clamps`] reads them and
+//! [`TableEos::reset_clamps`] zeroes them. NaN inputs give NaN outputs and are not
+//! counted.
 //!
 //! # Sound speed
 //!
@@ -55,6 +60,7 @@
 //! the cold vapour). `state_rt` returns the raw interpolated table value.
 
 use std::fmt;
+use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::TableEos;
@@ -118,9 +124,9 @@ pub(super) enum Clamp {
 }
 
 impl TableEos {
-    /// Clamp counts so far (all clones share them).
+    /// Clamp counts so far (all clones share them; a fresh load has its own).
     pub fn clamps(&self) -> ClampCounts {
-        let c = &self.inner.clamps;
+        let c = &self.counters;
         ClampCounts {
             rho_low: c.rho_low.load(Ordering::Relaxed),
             rho_high: c.rho_high.load(Ordering::Relaxed),
@@ -130,7 +136,7 @@ impl TableEos {
     }
 
     pub fn reset_clamps(&self) {
-        let c = &self.inner.clamps;
+        let c = &self.counters;
         for a in [&c.rho_low, &c.rho_high, &c.e_low, &c.e_high] {
             a.store(0, Ordering::Relaxed);
         }
@@ -141,10 +147,10 @@ impl TableEos {
         match c {
             Clamp::None => {}
             Clamp::Low => {
-                self.inner.clamps.rho_low.fetch_add(1, Ordering::Relaxed);
+                self.counters.rho_low.fetch_add(1, Ordering::Relaxed);
             }
             Clamp::High => {
-                self.inner.clamps.rho_high.fetch_add(1, Ordering::Relaxed);
+                self.counters.rho_high.fetch_add(1, Ordering::Relaxed);
             }
         }
     }
@@ -154,12 +160,24 @@ impl TableEos {
         match c {
             Clamp::None => {}
             Clamp::Low => {
-                self.inner.clamps.e_low.fetch_add(1, Ordering::Relaxed);
+                self.counters.e_low.fetch_add(1, Ordering::Relaxed);
             }
             Clamp::High => {
-                self.inner.clamps.e_high.fetch_add(1, Ordering::Relaxed);
+                self.counters.e_high.fetch_add(1, Ordering::Relaxed);
             }
         }
+    }
+
+    /// The same table (shared, not copied) with clamp counters of its own, starting at
+    /// zero; clones of the result share those.
+    pub fn with_fresh_clamps(&self) -> Self {
+        Self { inner: Arc::clone(&self.inner), counters: Arc::default(), c_min: self.c_min }
+    }
+
+    /// Whether `self` and `other` count into the same clamp counters (clones of one
+    /// load), so that a sum over several handles counts each set once.
+    pub fn shares_clamps_with(&self, other: &TableEos) -> bool {
+        Arc::ptr_eq(&self.counters, &other.counters)
     }
 
     /// Cell and weight in a strictly increasing grid, clamped to its ends.
@@ -409,6 +427,19 @@ mod tests {
         assert_eq!(c2.clamps().total(), 0);
         let s = t.state(2000.0, -1e30);
         assert_eq!(s.t, 100.0);
+    }
+
+    #[test]
+    fn fresh_clamps_share_the_table_not_the_counters() {
+        let t = TableEos::new(synthetic(5, 5), "syn").unwrap().with_sound_floor(7.0);
+        let _ = t.state(1.0, 4.5e5);
+        let f = t.with_fresh_clamps();
+        assert!(std::ptr::eq(t.data(), f.data()) && f.sound_floor() == 7.0);
+        assert!(!f.shares_clamps_with(&t) && f.clone().shares_clamps_with(&f));
+        assert_eq!(f.clamps().total(), 0);
+        let _ = f.clone().state(1e9, 2e5);
+        assert_eq!(f.clamps(), ClampCounts { rho_high: 1, ..ClampCounts::default() });
+        assert_eq!(t.clamps(), ClampCounts { rho_low: 1, ..ClampCounts::default() });
     }
 
     #[test]

@@ -14,6 +14,11 @@
 //! * `report`: the reference state and the `info` summary;
 //! * here: the [`TableEos`] type, its constructors and accessors, and the
 //!   [`EquationOfState`] implementation the solver calls.
+//!
+//! A [`TableEos`] holds two `Arc`s: the validated table with its lookup structures,
+//! which never changes and is shared by everyone who loaded it, and the clamp
+//! counters, shared by the clones made within one run but not between loads (see
+//! `lookup`, "Outside the table").
 
 // NaN-rejecting comparisons (`!(x > 0.0)`) are intended throughout.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -52,13 +57,14 @@ struct Inner {
     /// isochores k and k+1.
     mono_from: Vec<u32>,
     defects: Vec<EnergyDefect>,
-    clamps: ClampCounters,
 }
 
-/// Tabular EOS on a (ρ, T) grid; cheap to clone (shared table and clamp counters).
+/// Tabular EOS on a (ρ, T) grid; cheap to clone. Clones share the table and the clamp
+/// counters; [`TableEos::with_fresh_clamps`] shares only the table.
 #[derive(Clone, Debug)]
 pub struct TableEos {
     inner: Arc<Inner>,
+    counters: Arc<ClampCounters>,
     c_min: f64,
 }
 
@@ -87,7 +93,8 @@ impl TableEos {
             .collect();
         let mono_from = (0..nr - 1).map(|k| col_mono[k].max(col_mono[k + 1]) as u32).collect();
         Ok(Self {
-            inner: Arc::new(Inner { data, source: source.to_string(), nodes, mono_from, defects, clamps: ClampCounters::default() }),
+            inner: Arc::new(Inner { data, source: source.to_string(), nodes, mono_from, defects }),
+            counters: Arc::default(),
             c_min: DEFAULT_SOUND_FLOOR,
         })
     }
