@@ -7,6 +7,9 @@ use std::fmt;
 use super::params::SolidParams;
 use super::special::{debye3, exp_int3, ln_one_minus_exp_neg, x_over_expm1};
 
+/// The principal-Hugoniot state: one type for the model's and the table's Hugoniot.
+pub use crate::eos::table::HugoniotPoint;
+
 /// Reduced Planck constant (J s), CODATA 2018.
 const HBAR: f64 = 1.054_571_817e-34;
 /// Electron mass (kg), CODATA 2018.
@@ -70,23 +73,6 @@ pub struct ThermoState {
     pub p_cold: f64,
     /// Cold energy E_c(ρ) (J/kg).
     pub e_cold: f64,
-}
-
-/// One state on the principal Hugoniot from (ρ₀, T₀, P₀).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct HugoniotPoint {
-    /// Density (kg/m³).
-    pub rho: f64,
-    /// Temperature (K).
-    pub t: f64,
-    /// Pressure (Pa).
-    pub p: f64,
-    /// Specific internal energy (J/kg).
-    pub e: f64,
-    /// Particle velocity u_p = √((P − P₀)(V₀ − V)) (m/s).
-    pub up: f64,
-    /// Shock velocity U_s = V₀ √((P − P₀)/(V₀ − V)) (m/s).
-    pub us: f64,
 }
 
 /// The compressed cold curve above ρ₀₀ in η = ρ/ρ₀₀:

@@ -3,16 +3,22 @@
 
 use super::TableEos;
 
-/// One point of a principal Hugoniot (SI: kg/m³, K, Pa, J/kg, m/s).
+/// One state on a principal Hugoniot from (ρ₀, T₀, P₀). One type for both solvers
+/// of `eos`, this one and the analytic model's (`eos::build`), so that a table can
+/// be compared with the model it was made from point by point.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HugoniotPoint {
+    /// Density (kg/m³).
     pub rho: f64,
+    /// Temperature (K).
     pub t: f64,
+    /// Pressure (Pa).
     pub p: f64,
+    /// Specific internal energy (J/kg).
     pub e: f64,
-    /// Shock velocity.
+    /// Shock velocity U_s = V₀ √((P − P₀)/(V₀ − V)) (m/s).
     pub us: f64,
-    /// Particle velocity.
+    /// Particle velocity u_p = √((P − P₀)(V₀ − V)) (m/s).
     pub up: f64,
 }
 
