@@ -33,7 +33,7 @@ use std::path::{Path, PathBuf};
 /// First bytes of every checkpoint file.
 pub const MAGIC: &[u8; 8] = b"MSHCKPT\n";
 /// Layout version of the header and body; bumped on any incompatible change.
-pub const FORMAT_VERSION: u32 = 3;
+pub const FORMAT_VERSION: u32 = 4;
 /// Largest header accepted when reading (the real one is about 100 bytes).
 const MAX_HEADER: usize = 1 << 16;
 
@@ -125,7 +125,7 @@ pub fn scene_hash(scene: &Scene) -> [u8; 32] {
 pub fn tables_hash(solver: &Solver) -> [u8; 32] {
     let mut h = Sha256::new();
     let all: Vec<&Eos> = match &solver.materials {
-        Some(m) => m.eos.iter().collect(),
+        Some(m) => m.equations_of_state().iter().collect(),
         None => vec![&solver.eos],
     };
     for eos in all {
@@ -198,7 +198,7 @@ pub fn read(path: &Path, scene: &Scene, fresh: Solver) -> Result<(Solver, RunPro
     solver.eos = fresh.eos;
     solver.void_node_mass = fresh.void_node_mass;
     match (solver.materials.as_mut(), fresh.materials) {
-        (Some(m), Some(f)) if m.names == f.names => m.eos = f.eos,
+        (Some(m), Some(f)) if m.names() == f.names() => m.restore_equations_of_state(f),
         (None, None) => {}
         _ => return Err(fail(path, "its materials differ from the scene's")),
     }

@@ -323,7 +323,7 @@ fn cmd_setup(a: SetupArgs) -> i32 {
     let eos: Vec<_> = scene.materials.iter().map(|m| setup::eos(&m.eos, &scene.base_dir)).collect();
     let (_, mats) = setup::initial_state(&scene, &g, &eos);
     let (names, vfrac) = match &mats {
-        Some(m) => (m.names.clone(), m.vf0.iter().map(|vf| g.interior_cells(vf)).collect()),
+        Some(m) => (m.names().to_vec(), (0..m.count()).map(|n| g.interior_cells(m.volume_fraction(n))).collect()),
         None => (vec![scene.materials[0].name.clone()], vec![vec![1.0; g.cells()]]),
     };
     let domain_end = g.x0 + g.nx as f64 * g.dx;

@@ -135,8 +135,8 @@ fn material_fields(s: &Solver) -> Vec<(String, &'static str, Vec<f64>, Option<St
     let Some(m) = &s.materials else { return Vec::new() };
     let g = &s.state.grid;
     let mut out = Vec::new();
-    for (n, name) in m.names.iter().enumerate() {
-        let present = |k: usize| m.vf0[n][k] >= ABSENT_VFRAC;
+    for (n, name) in m.names().iter().enumerate() {
+        let present = |k: usize| m.volume_fraction(n)[k] >= ABSENT_VFRAC;
         let pick = |f: &dyn Fn(usize) -> f64| -> Vec<f64> {
             let mut v = Vec::with_capacity(g.cells());
             for j in 0..g.ny as isize {
@@ -148,12 +148,12 @@ fn material_fields(s: &Solver) -> Vec<(String, &'static str, Vec<f64>, Option<St
             v
         };
         let fill = Some(format!("NaN where vfrac_{name} < {ABSENT_VFRAC:e}"));
-        out.push((format!("vfrac_{name}"), "1", g.interior_cells(&m.vf0[n]), None));
-        out.push((format!("density_{name}"), "kg/m^3", pick(&|k| m.rho0[n][k]), fill.clone()));
-        out.push((format!("internal_energy_{name}"), "J/kg", pick(&|k| m.e0[n][k]), fill.clone()));
+        out.push((format!("vfrac_{name}"), "1", g.interior_cells(&m.volume_fraction(n)), None));
+        out.push((format!("density_{name}"), "kg/m^3", pick(&|k| m.density(n)[k]), fill.clone()));
+        out.push((format!("internal_energy_{name}"), "J/kg", pick(&|k| m.specific_energy(n)[k]), fill.clone()));
         out.push((format!("pressure_{name}"), "Pa", pick(&|k| m.material_pressure(n, k)), fill.clone()));
         out.push((format!("temperature_{name}"), "K", pick(&|k| m.material_temperature(n, k)), fill.clone()));
-        if m.porosity[n].is_some() {
+        if m.is_porous(n) {
             out.push((format!("porosity_{name}"), "1", pick(&|k| 1.0 - 1.0 / m.distension(n, k)), fill.clone()));
         }
     }
@@ -222,10 +222,10 @@ fn porosity_field(s: &Solver) -> Option<Vec<f64>> {
             let k = g.c(i, j);
             let (mut pores, mut matter) = (0.0, 0.0);
             for n in 0..m.count() {
-                let f = m.vf0[n][k];
+                let f = m.volume_fraction(n)[k];
                 matter += f;
-                if m.porosity[n].is_some() {
-                    pores += f * (1.0 - 1.0 / m.alpha0[n][k]);
+                if m.is_porous(n) {
+                    pores += f * (1.0 - 1.0 / m.distension_field(n)[k]);
                 }
             }
             out.push(if matter > crate::hydro::materials::F_EPS { pores / matter } else { 0.0 });
@@ -307,7 +307,7 @@ fn solver_clamps(s: &Solver) -> u64 {
     let mut seen: Vec<&crate::eos::table::TableEos> = Vec::new();
     let mut total = 0;
     let all: Vec<&crate::eos::Eos> = match &s.materials {
-        Some(m) => m.eos.iter().collect(),
+        Some(m) => m.equations_of_state().iter().collect(),
         None => vec![&s.eos],
     };
     for e in all {
@@ -427,7 +427,7 @@ pub fn run_checkpointed(scene: &Scene, scene_path: &Path, scene_text: &str, opts
                 writer.set_root_attrs("writing the scene's derived facts", &impact_attrs(scene, meso))?;
             }
             if let (Some(t), Some(m)) = (&fresh.tracers, &fresh.materials) {
-                tracer_output::write_table(&mut writer, t, &m.names, &setup::plate_names(scene))?;
+                tracer_output::write_table(&mut writer, t, &m.names(), &setup::plate_names(scene))?;
             }
             let mut progress = RunProgress { output: opts.output.clone(), ..Default::default() };
             progress.initial = pool.install(|| fresh.totals());
@@ -548,7 +548,7 @@ pub fn run_checkpointed(scene: &Scene, scene_path: &Path, scene_text: &str, opts
         momentum_drift: [(last.momentum_x - initial.momentum_x) / initial.mass, (last.momentum_y - initial.momentum_y) / initial.mass],
         threads,
         eos_clamps: lp.progress.eos_clamps + solver_clamps(&solver).saturating_sub(lp.clamps_at_start),
-        void_insertions: solver.materials.as_ref().map_or(0, |m| m.void_insertions),
+        void_insertions: solver.materials.as_ref().map_or(0, |m| m.void_insertions()),
     };
     if let Some(t) = &solver.tracers {
         tracer_output::finish(&mut lp.writer, t, failure.is_none())?;

@@ -6,7 +6,6 @@
 use clap::Parser;
 use mesoshock::analysis::hugoniot::{Flyer, Hugoniot, HugoniotArgs, HugoniotPoint, run};
 use mesoshock::eos::{Eos, EquationOfState, MieGruneisen, library};
-use mesoshock::porosity::EpsAlpha;
 use std::path::Path;
 
 fn dunite() -> Eos {

@@ -52,10 +52,10 @@ state = { material = "heavy", density = 4.0, pressure = 1.0, velocity = [1.0, 1.
     .replace("INTERFACE", interface);
     let mut s = solver(&text, &["numerics.init_subsamples=16"]);
     let g = s.state.grid.clone();
-    let exact = s.materials.as_ref().unwrap().vf0[1].clone();
+    let exact = s.materials.as_ref().unwrap().volume_fraction(1).to_vec();
     let v0: f64 = (0..g.ny as isize).flat_map(|j| (0..g.nx as isize).map(move |i| (i, j))).map(|(i, j)| exact[g.c(i, j)]).sum();
     s.run_until(15.0).unwrap();
-    let vf = &s.materials.as_ref().unwrap().vf0[1];
+    let vf = &s.materials.as_ref().unwrap().volume_fraction(1);
     let (mut v1, mut wrong) = (0.0, 0.0);
     for j in 0..g.ny as isize {
         for i in 0..g.nx as isize {
@@ -132,7 +132,7 @@ state = { material = "water", density = 1000.0, pressure = 1.0e9 }
         // Pressure in the two cells either side of the computed interface, against
         // the exact solution's cell average there (early on the rarefaction tail and
         // the air shock are only a few cells away).
-        let vf = &s.materials.as_ref().unwrap().vf0[0];
+        let vf = &s.materials.as_ref().unwrap().volume_fraction(0);
         let ic = (0..g.nx as isize).find(|&i| vf[g.c(i, 1)] < 0.5).unwrap();
         let p = s.pressure();
         let t = s.state.time;
@@ -152,7 +152,7 @@ state = { material = "water", density = 1000.0, pressure = 1.0e9 }
         }
         worst = worst.max(now);
     }
-    let vf = &s.materials.as_ref().unwrap().vf0[0];
+    let vf = &s.materials.as_ref().unwrap().volume_fraction(0);
     let mut x_int = f64::NAN;
     for i in 0..g.nx as isize - 1 {
         let (a, b) = (vf[g.c(i, 1)], vf[g.c(i + 1, 1)]);
@@ -250,8 +250,8 @@ state = {{ material = "aluminium", density = 2703.0, pressure = 0.0, velocity = 
     let t1 = s.totals();
     let g = s.state.grid.clone();
     // Centre of mass of the plate.
-    let vf = &s.materials.as_ref().unwrap().vf0[0];
-    let rho = &s.materials.as_ref().unwrap().rho0[0];
+    let vf = &s.materials.as_ref().unwrap().volume_fraction(0);
+    let rho = &s.materials.as_ref().unwrap().density(0);
     let (mut m, mut mx) = (0.0, 0.0);
     for i in 0..g.nx as isize {
         let k = g.c(i, 0);
@@ -298,7 +298,7 @@ state = {{ material = "aluminium", density = 2703.0, pressure = 0.0 }}
     let mut s = solver(&text, &[]);
     s.run_until(0.6e-6).unwrap();
     let g = s.state.grid.clone();
-    let vf = &s.materials.as_ref().unwrap().vf0[0];
+    let vf = &s.materials.as_ref().unwrap().volume_fraction(0);
     let surface = (0..g.nx as isize).rev().find(|&i| vf[g.c(i, 0)] > 0.5).unwrap();
     // Mean node velocity of the released layer: 0.1–0.4 mm behind the free surface.
     let (mut us, mut n) = (0.0, 0.0);
@@ -354,7 +354,7 @@ state = {{ material = "aluminium", density = 2703.0, pressure = 0.0 }}
         }
     }
     let (pm, um) = (ps / n, us / n);
-    let vf = &s.materials.as_ref().unwrap().vf0[0];
+    let vf = &s.materials.as_ref().unwrap().volume_fraction(0);
     let void_left: f64 = (0..g.nx as isize).filter(|&i| g.xc(i) > 0.0016 && g.xc(i) < 0.0039).map(|i| 1.0 - vf[g.c(i, 0)]).sum();
     eprintln!("gap closure: P = {:.4} GPa (3.8416), u_p = {um:.2} m/s (250), void left in the shocked zone {void_left:.2e} cells", pm / 1e9);
     assert!((pm - 3.8416e9).abs() < 0.02 * 3.8416e9);
@@ -397,7 +397,7 @@ state = {{ material = "aluminium", density = 2703.0, pressure = 0.0 }}
     };
     let interior_void = |s: &Solver| {
         let g = &s.state.grid;
-        let vf = &s.materials.as_ref().unwrap().vf0[0];
+        let vf = &s.materials.as_ref().unwrap().volume_fraction(0);
         // Material span, then the void inside it.
         let first = (0..g.nx as isize).find(|&i| vf[g.c(i, 0)] > 0.5).unwrap();
         let last = (0..g.nx as isize).rev().find(|&i| vf[g.c(i, 0)] > 0.5).unwrap();
@@ -413,13 +413,13 @@ state = {{ material = "aluminium", density = 2703.0, pressure = 0.0 }}
         let g = &weak.state.grid;
         for i in 0..g.nx as isize {
             let k = g.c(i, 0);
-            if m.vf0[0][k] > 1e-6 {
-                p_min = p_min.min(m.eos[0].pressure_sound(m.rho0[0][k], m.e0[0][k]).0);
+            if m.volume_fraction(0)[k] > 1e-6 {
+                p_min = p_min.min(m.equations_of_state()[0].pressure_sound(m.density(0)[k], m.specific_energy(0)[k]).0);
             }
         }
     }
     let (vs, vw) = (interior_void(&strong), interior_void(&weak));
-    let events = weak.materials.as_ref().unwrap().void_insertions;
+    let events = weak.materials.as_ref().unwrap().void_insertions();
     eprintln!(
         "spall: void inside the target {vs:.3} cells without a limit, {vw:.3} cells with min_pressure −1 GPa ({events} failures); lowest pressure after failure {:.3} GPa",
         p_min / 1e9

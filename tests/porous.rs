@@ -81,17 +81,17 @@ fn measure(up: f64, phi: f64, alpha_x: f64, strength: bool, us_guess: f64) -> Sh
     let p_init = s.pressure();
     let (rho00, e0, p0) = {
         let m = s.materials.as_ref().unwrap();
-        (m.rho0[0][far], m.e0[0][far], p_init[g.nx - 5])
+        (m.density(0)[far], m.specific_energy(0)[far], p_init[g.nx - 5])
     };
     let grid_speed = us_guess - up; // of the front on the grid
     // The front: the last cell from the wall whose distension has dropped halfway.
     let front = |s: &Solver, a_sh: f64| {
         let m = s.materials.as_ref().unwrap();
-        (0..g.nx as isize).rev().find(|&i| m.alpha0[0][g.c(i, 0)] < 0.5 * (alpha0 + a_sh)).map(|i| g.xc(i) + 0.5 * g.dx).unwrap_or(f64::NAN)
+        (0..g.nx as isize).rev().find(|&i| m.distension_field(0)[g.c(i, 0)] < 0.5 * (alpha0 + a_sh)).map(|i| g.xc(i) + 0.5 * g.dx).unwrap_or(f64::NAN)
     };
     let (t1, t2) = (3.0e-3 / grid_speed, 5.0e-3 / grid_speed);
     s.run_until(t1).unwrap();
-    let a_mid = s.materials.as_ref().unwrap().alpha0[0][g.c((1.5e-3 / g.dx) as isize, 0)];
+    let a_mid = s.materials.as_ref().unwrap().distension_field(0)[g.c((1.5e-3 / g.dx) as isize, 0)];
     let f1 = front(&s, a_mid);
     s.run_until(t2).unwrap();
     let f2 = front(&s, a_mid);
@@ -105,8 +105,8 @@ fn measure(up: f64, phi: f64, alpha_x: f64, strength: bool, us_guess: f64) -> Sh
         up: up + mean(&|i| s.state.xvel0[g.n(i, 0)]),
         us,
         pressure: mean(&|i| p[i as usize]),
-        alpha: mean(&|i| m.alpha0[0][g.c(i, 0)]),
-        heat: mean(&|i| m.e0[0][g.c(i, 0)]) - e0,
+        alpha: mean(&|i| m.distension_field(0)[g.c(i, 0)]),
+        heat: mean(&|i| m.specific_energy(0)[g.c(i, 0)]) - e0,
         temperature: mean(&|i| m.material_temperature(0, g.c(i, 0))),
         rho00,
         p0,
@@ -203,28 +203,26 @@ fn master_curve(alpha0: f64, eps_e: f64, kappa: f64, alpha_x: f64, eps: f64) -> 
 fn a_homogeneous_cell_follows_the_eps_alpha_curve_loading_and_unloading() {
     use mesoshock::config::EosSpec;
     use mesoshock::grid::Grid;
-    use mesoshock::hydro::materials::MaterialState;
-    use mesoshock::porosity::EpsAlpha;
+    use mesoshock::hydro::materials::{MaterialState, MixedCellClosure};
     let g = Grid { nx: 1, ny: 1, dx: 1e-3, dy: 1e-3, x0: 0.0, y0: 0.0 };
     let eos = setup::eos(&EosSpec::Table { table: "dunite".into() }, std::path::Path::new("."));
     let (phi, eps_e, kappa, alpha_x) = (0.7, -1e-5, 0.98, 1.06);
     let alpha0 = 1.0 / (1.0 - phi);
-    let mut m = MaterialState::new(&g, vec!["matrix".into()], vec![eos], vec![None]);
-    m.set_porous(&g, 0, mesoshock::porosity::EpsAlpha::try_from(mesoshock::porosity::EpsAlphaSpec { porosity: phi, eps_e: eps_e, kappa: kappa, alpha_x: alpha_x, chi: 1.0 }).unwrap());
+    let mut m = MaterialState::new(&g, vec!["matrix".into()], vec![eos], vec![None], MixedCellClosure::default());
+    m.set_porous(&g, 0, mesoshock::porosity::EpsAlpha::try_from(mesoshock::porosity::EpsAlphaSpec { porosity: phi, eps_e: eps_e, kappa: kappa, alpha_x: alpha_x, chi: 1.0 }).unwrap(), 0.0);
     let k = g.c(0, 0);
     let rho00 = 3320.0 / alpha0;
     let mut eps = 0.0f64;
     let mut path = Vec::new();
     let step = |m: &mut MaterialState, eps: &mut f64, d: f64| {
-        for a in [&mut m.vf0[0], &mut m.vf1[0]] {
-            a[k] = 1.0;
-        }
-        m.rho0[0][k] = rho00 * (-*eps).exp();
-        m.rho1[0][k] = rho00 * (-(*eps + d)).exp();
+        let l0 = m.level0_mut();
+        (l0.vf[0][k], l0.rho[0][k]) = (1.0, rho00 * (-*eps).exp());
+        let l1 = m.level1_mut();
+        (l1.vf[0][k], l1.rho[0][k]) = (1.0, rho00 * (-(*eps + d)).exp());
         m.compaction(&g);
         m.reset();
         *eps += d;
-        m.alpha0[0][k]
+        m.distension_field(0)[k]
     };
     let de = 1e-4;
     while eps > -0.9 {
@@ -233,7 +231,7 @@ fn a_homogeneous_cell_follows_the_eps_alpha_curve_loading_and_unloading() {
         assert!((a - exact).abs() < 1e-9 * exact, "loading ε {eps}: α {a} vs {exact}");
         path.push((eps, a));
     }
-    let a_peak = m.alpha0[0][k];
+    let a_peak = m.distension_field(0)[k];
     while eps < -0.6 {
         let a = step(&mut m, &mut eps, de);
         assert_eq!(a, a_peak, "unloading at ε {eps} changed α");
@@ -245,7 +243,7 @@ fn a_homogeneous_cell_follows_the_eps_alpha_curve_loading_and_unloading() {
         assert!((1.0..=alpha0).contains(&a));
         path.push((eps, a));
     }
-    assert_eq!(m.alpha0[0][k], 1.0, "fully compacted beyond ε_c");
+    assert_eq!(m.distension_field(0)[k], 1.0, "fully compacted beyond ε_c");
     // continuity of α and of the slope at ε_x (≈ −1.17), from the recorded path
     let eps_x = eps_e + (alpha_x / alpha0).ln() / kappa;
     let i = path.iter().position(|&(e, _)| e < eps_x).unwrap();
@@ -287,7 +285,7 @@ velocity = [{v}, 0.0]
 fn longitudinal_stress(s: &mut Solver) -> Vec<f64> {
     let p = s.pressure();
     let g = s.state.grid.clone();
-    let st = s.materials.as_ref().unwrap().stress.as_ref().expect("strength on");
+    let st = s.materials.as_ref().unwrap().stress().expect("strength on");
     (0..g.nx as isize).map(|i| p[i as usize] - st.sxx[g.c(i, 0)]).collect()
 }
 
@@ -301,7 +299,7 @@ fn precursor_run(u: f64, level: impl Fn(f64) -> f64) -> (f64, f64, Vec<f64>, f64
     let _ = s.pressure();
     let m = s.materials.as_ref().unwrap();
     let k0 = g.c(g.nx as isize - 10, 0);
-    let (rho, c) = (m.rho0[0][k0], m.c[0][k0]);
+    let (rho, c) = (m.density(0)[k0], m.sound_speed(0)[k0]);
     let bulk = rho * c * c;
     let params = StrengthParams::chondrule();
     let shear = shear_modulus(bulk, params.poisson);
@@ -395,7 +393,7 @@ state = {{ material = "chondrule", density = 3320.0, pressure = 1.0e5, velocity 
 /// extent across it, √(I_xx/I_yy) from the central second moments, of material `m`.
 fn area_and_aspect(s: &Solver, m: usize) -> (f64, f64) {
     let g = &s.state.grid;
-    let vf = &s.materials.as_ref().unwrap().vf0[m];
+    let vf = &s.materials.as_ref().unwrap().volume_fraction(m);
     let da = g.dx * g.dy;
     let (mut a, mut sx, mut sy) = (0.0, 0.0, 0.0);
     let cells = || (0..g.ny as isize).flat_map(|j| (0..g.nx as isize).map(move |i| (i, j)));

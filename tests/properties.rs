@@ -134,8 +134,10 @@ fn multi_material_box_conserves_mass_and_is_thread_independent() {
     eprintln!("multi-material box: {} cycles, mass drift {dm:.2e}, energy drift {de:.2e}", a.state.cycle);
     assert!(dm.abs() < 1e-12, "mass drift {dm}");
     let (ma, mb) = (a.materials.as_ref().unwrap(), b.materials.as_ref().unwrap());
-    for (x, y) in ma.vf0.iter().chain(&ma.rho0).chain(&ma.e0).zip(mb.vf0.iter().chain(&mb.rho0).chain(&mb.e0)) {
-        assert!(x.iter().zip(y.iter()).all(|(p, q)| p.to_bits() == q.to_bits()));
+    for n in 0..ma.count() {
+        for (x, y) in [(ma.volume_fraction(n), mb.volume_fraction(n)), (ma.density(n), mb.density(n)), (ma.specific_energy(n), mb.specific_energy(n))] {
+            assert!(x.iter().zip(y.iter()).all(|(p, q)| p.to_bits() == q.to_bits()));
+        }
     }
     assert!(a.state.xvel0.iter().zip(&b.state.xvel0).all(|(p, q)| p.to_bits() == q.to_bits()));
     // Volume fractions stay in [0, 1] and sum to at most 1.
@@ -143,8 +145,8 @@ fn multi_material_box_conserves_mass_and_is_thread_independent() {
     for j in 0..g.ny as isize {
         for i in 0..g.nx as isize {
             let k = g.c(i, j);
-            let sum: f64 = ma.vf0.iter().map(|v| v[k]).sum();
-            assert!(ma.vf0.iter().all(|v| v[k] >= 0.0 && v[k] <= 1.0 + 1e-12) && sum <= 1.0 + 1e-9, "cell {i},{j}: sum {sum}");
+            let sum: f64 = (0..ma.count()).map(|n| ma.volume_fraction(n)[k]).sum();
+            assert!((0..ma.count()).all(|n| (0.0..=1.0 + 1e-12).contains(&ma.volume_fraction(n)[k])) && sum <= 1.0 + 1e-9, "cell {i},{j}: sum {sum}");
         }
     }
 }

@@ -220,16 +220,16 @@ fn initial_state_is_at_300_kelvin() {
     let (_, mats) = mesoshock::setup::initial_state(&s, &g, &eos);
     let m = mats.unwrap();
     // a pure matrix cell and a pure chondrule cell sit at 300 K on their tables
-    let pure = |n: usize| (0..g.len()).find(|&k| m.vf0[n][k] == 1.0).unwrap();
+    let pure = |n: usize| (0..g.len()).find(|&k| m.volume_fraction(n)[k] == 1.0).unwrap();
     let (km, kc) = (pure(0), pure(1));
     let alpha0 = 1.0 / (1.0 - 0.7);
-    assert!((m.eos[0].temperature(alpha0 * m.rho0[0][km], m.e0[0][km]) - 300.0).abs() < 0.5);
-    assert!((m.eos[1].temperature(m.rho0[1][kc], m.e0[1][kc]) - 300.0).abs() < 0.5);
-    assert!((m.rho0[1][kc] - 3320.0).abs() < 1.0, "{}", m.rho0[1][kc]);
-    assert!((m.rho0[0][km] * alpha0 - m.rho0[1][kc]).abs() < 1e-9, "the matrix solid at the chondrule density");
+    assert!((m.equations_of_state()[0].temperature(alpha0 * m.density(0)[km], m.specific_energy(0)[km]) - 300.0).abs() < 0.5);
+    assert!((m.equations_of_state()[1].temperature(m.density(1)[kc], m.specific_energy(1)[kc]) - 300.0).abs() < 0.5);
+    assert!((m.density(1)[kc] - 3320.0).abs() < 1.0, "{}", m.density(1)[kc]);
+    assert!((m.density(0)[km] * alpha0 - m.density(1)[kc]).abs() < 1e-9, "the matrix solid at the chondrule density");
     // near the tables' reference pressure of 1e5 Pa, not the 5 MPa of ρ_ref at 300 K
-    let (pc, _) = m.eos[1].pressure_sound(m.rho0[1][kc], m.e0[1][kc]);
-    let (ps, _) = m.eos[0].pressure_sound(alpha0 * m.rho0[0][km], m.e0[0][km]);
+    let (pc, _) = m.equations_of_state()[1].pressure_sound(m.density(1)[kc], m.specific_energy(1)[kc]);
+    let (ps, _) = m.equations_of_state()[0].pressure_sound(alpha0 * m.density(0)[km], m.specific_energy(0)[km]);
     assert!((pc - 1e5).abs() < 1e4 && (ps - 1e5).abs() < 1e4, "P_chondrule {pc} Pa, P_matrix solid {ps} Pa");
     // the chondrule volume in the sample's cells matches the disks' area
     let meso = meso(&s);
@@ -239,7 +239,7 @@ fn initial_state_is_at_300_kelvin() {
         for i in 0..g.nx as isize {
             let x = g.xc(i);
             if x > p.x[0] && x < p.x[1] {
-                chondrule += m.vf0[1][g.c(i, j)];
+                chondrule += m.volume_fraction(1)[g.c(i, j)];
                 total += 1.0;
             }
         }

@@ -71,13 +71,13 @@ fn separation_opens_void_inside_the_stack() {
     let g = s.state.grid.clone();
     let m = s.materials.as_ref().unwrap();
     let j = g.ny as isize / 2;
-    let matter: Vec<f64> = (0..g.nx as isize).map(|i| m.vf0.iter().map(|v| v[g.c(i, j)]).sum()).collect();
+    let matter: Vec<f64> = (0..g.nx as isize).map(|i| (0..m.count()).map(|n| m.volume_fraction(n)[g.c(i, j)]).sum()).collect();
     let first = matter.iter().position(|&f| f > 0.5).unwrap();
     let last = matter.iter().rposition(|&f| f > 0.5).unwrap();
     let gap = (first..last).filter(|&i| matter[i] < 0.5).count();
-    eprintln!("matter from column {first} to {last}, {gap} emptied columns between; {} void insertions", m.void_insertions);
+    eprintln!("matter from column {first} to {last}, {gap} emptied columns between; {} void insertions", m.void_insertions());
     assert!(gap >= 1, "no void opened inside the stack");
-    assert!(m.void_insertions > 0);
+    assert!(m.void_insertions() > 0);
 }
 
 /// The checker fails a state broken on purpose, naming the cell and the material.
@@ -90,14 +90,14 @@ fn the_checks_catch_broken_states() {
     let g = s.state.grid.clone();
     let k = g.c(20, 5);
     let m = s.materials.as_mut().unwrap();
-    assert!(m.vf0[0][k] > 0.5, "a matrix cell");
-    let keep = (m.vf0[0][k], m.rho0[0][k], m.e0[0][k], m.vf0[1][k]);
+    assert!(m.volume_fraction(0)[k] > 0.5, "a matrix cell");
+    let keep = (m.volume_fraction(0)[k], m.density(0)[k], m.specific_energy(0)[k], m.volume_fraction(1)[k]);
     let broken: [(&str, Box<dyn Fn(&mut mesoshock::hydro::materials::MaterialState)>); 5] = [
-        ("density", Box::new(|m| m.rho0[0][k] = -1.0)),
-        ("specific energy", Box::new(|m| m.e0[0][k] = -1.0e5)),
-        ("volume fraction", Box::new(|m| m.vf0[0][k] = 1.5)),
-        ("sum to 1 +", Box::new(|m| m.vf0[1][k] = 0.5)),
-        ("density NaN", Box::new(|m| m.rho0[0][k] = f64::NAN)),
+        ("density", Box::new(|m| m.level0_mut().rho[0][k] = -1.0)),
+        ("specific energy", Box::new(|m| m.level0_mut().e[0][k] = -1.0e5)),
+        ("volume fraction", Box::new(|m| m.level0_mut().vf[0][k] = 1.5)),
+        ("sum to 1 +", Box::new(|m| m.level0_mut().vf[1][k] = 0.5)),
+        ("density NaN", Box::new(|m| m.level0_mut().rho[0][k] = f64::NAN)),
     ];
     for (what, brk) in &broken {
         let m = s.materials.as_mut().unwrap();
@@ -106,7 +106,8 @@ fn the_checks_catch_broken_states() {
         eprintln!("{what}: {e}");
         assert!(e.contains("cell (20, 5)"), "{e}");
         let m = s.materials.as_mut().unwrap();
-        (m.vf0[0][k], m.rho0[0][k], m.e0[0][k], m.vf0[1][k]) = keep;
+        let l = m.level0_mut();
+        (l.vf[0][k], l.rho[0][k], l.e[0][k], l.vf[1][k]) = keep;
     }
     s.state.xvel0[g.n(3, 4)] = f64::INFINITY;
     assert!(stability::inspect(&s, &floors).unwrap_err().contains("node (3, 4)"));
@@ -122,7 +123,7 @@ fn slivers_are_seeded_on_every_interface() {
     stability::seed_slivers(&mut s, 1e-6);
     let g = s.state.grid.clone();
     let m = s.materials.as_ref().unwrap();
-    let count = |n: usize| (0..g.ny as isize).flat_map(|j| (0..g.nx as isize).map(move |i| (i, j))).filter(|&(i, j)| m.vf0[n][g.c(i, j)] == 1e-6).count();
+    let count = |n: usize| (0..g.ny as isize).flat_map(|j| (0..g.nx as isize).map(move |i| (i, j))).filter(|&(i, j)| m.volume_fraction(n)[g.c(i, j)] == 1e-6).count();
     let (matrix, chondrule) = (count(0), count(1));
     eprintln!("{matrix} matrix and {chondrule} chondrule slivers");
     assert!(matrix >= 8 && chondrule >= 8);

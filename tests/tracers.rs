@@ -183,9 +183,9 @@ fn reference_scene_tracer_fidelity() {
     let m = s.materials.as_ref().unwrap();
     let report = |t: &Tracers| {
         let inside: Vec<usize> = (0..t.len()).filter(|&n| mesoshock::tracers::cell_of(&g, t.x[n], t.y[n]).is_some()).collect();
-        let out = inside.iter().filter(|&&n| m.vf0[t.material[n] as usize][mesoshock::tracers::cell_of(&g, t.x[n], t.y[n]).unwrap()] <= 1e-12).count();
+        let out = inside.iter().filter(|&&n| m.volume_fraction(t.material[n] as usize)[mesoshock::tracers::cell_of(&g, t.x[n], t.y[n]).unwrap()] <= 1e-12).count();
         let out_chondrule =
-            inside.iter().filter(|&&n| t.material[n] == 1 && m.vf0[1][mesoshock::tracers::cell_of(&g, t.x[n], t.y[n]).unwrap()] <= 1e-12).count();
+            inside.iter().filter(|&&n| t.material[n] == 1 && m.volume_fraction(1)[mesoshock::tracers::cell_of(&g, t.x[n], t.y[n]).unwrap()] <= 1e-12).count();
         eprintln!(
             "{}: {} tracers, {} left the domain; {:.4} % of the rest outside their material ({} matrix, {} chondrule)",
             t.motion.name(),
@@ -224,13 +224,13 @@ fn cell_records_are_the_cells_pressure_and_temperature() {
         let (mut checked, mut above) = (0, 0);
         for n in 0..t.len() {
             let Some(k) = mesoshock::tracers::cell_of(&g, t.x[n], t.y[n]) else { continue };
-            if m.vf0[t.material[n] as usize][k] <= F_EPS {
+            if m.volume_fraction(t.material[n] as usize)[k] <= F_EPS {
                 continue;
             }
-            let present: Vec<usize> = (0..m.count()).filter(|&q| m.vf0[q][k] > F_EPS).collect();
-            let p_cell: f64 = present.iter().map(|&q| m.vf0[q][k] * m.material_pressure(q, k)).sum();
-            let f: f64 = present.iter().map(|&q| m.vf0[q][k]).sum();
-            let t_cell = present.iter().map(|&q| m.vf0[q][k] * m.material_temperature(q, k)).sum::<f64>() / f;
+            let present: Vec<usize> = (0..m.count()).filter(|&q| m.volume_fraction(q)[k] > F_EPS).collect();
+            let p_cell: f64 = present.iter().map(|&q| m.volume_fraction(q)[k] * m.material_pressure(q, k)).sum();
+            let f: f64 = present.iter().map(|&q| m.volume_fraction(q)[k]).sum();
+            let t_cell = present.iter().map(|&q| m.volume_fraction(q)[k] * m.material_temperature(q, k)).sum::<f64>() / f;
             let scale = p_cell.abs().max(1e5);
             if with_q {
                 assert!(t.pressure[n] >= p_cell - 1e-9 * scale, "tracer {n}: {} < cell {p_cell}", t.pressure[n]);

@@ -30,7 +30,7 @@ fn reconstruct(g: &Grid, mats: &mut MaterialState) {
     let vf = &mats.vf1;
     let phases = vf.len() + 1;
     let aspect = g.dy / g.dx;
-    par_row_chunks(&mut mats.mixed, s, &|r, row| {
+    par_row_chunks(&mut mats.scratch.mixed, s, &|r, row| {
         let j = Grid::row_of(r);
         if j < jr.0 || j > jr.1 {
             return;
@@ -58,8 +58,8 @@ fn reconstruct(g: &Grid, mats: &mut MaterialState) {
             }
         }
     });
-    let mixed = &mats.mixed;
-    for (n, planes) in mats.planes.iter_mut().enumerate() {
+    let mixed = &mats.scratch.mixed;
+    for (n, planes) in mats.scratch.planes.iter_mut().enumerate() {
         par_row_chunks(planes, s, &|r, row| {
             let j = Grid::row_of(r);
             if j < jr.0 || j > jr.1 {
@@ -111,12 +111,12 @@ fn face_shares(mats: &MaterialState, dir: Direction, k: usize, w: f64, high: boo
             continue;
         }
         cap[n] = f / w;
-        share[n] = if !mats.plic {
+        share[n] = if !mats.closure.plic {
             f
         } else if f >= PURE {
             1.0
         } else {
-            let p = &mats.planes[n][k];
+            let p = &mats.scratch.planes[n][k];
             match dir {
                 Direction::X => p.area_in(lo, hi, 0.0, 1.0),
                 Direction::Y => p.area_in(0.0, 1.0, lo, hi),
@@ -172,7 +172,7 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
     let (na, nc) = extents(g, dir);
     let nm = mats.count();
     sweep_volumes(g, dir, first, ws);
-    if mats.plic {
+    if mats.closure.plic {
         reconstruct(g, mats);
     }
     let along_flux = match dir {
@@ -184,9 +184,9 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
 
     let di = dir as usize;
     for m in 0..nm {
-        let mut vflux = std::mem::take(&mut mats.vflux[di][m]);
-        let mut mflux = std::mem::take(&mut mats.mflux[m]);
-        let mut eflux = std::mem::take(&mut mats.eflux[m]);
+        let mut vflux = std::mem::take(&mut mats.scratch.vflux[di][m]);
+        let mut mflux = std::mem::take(&mut mats.scratch.mflux[m]);
+        let mut eflux = std::mem::take(&mut mats.scratch.eflux[m]);
         {
             let mats_ref = &*mats;
             let (vf, rho, e) = (&mats_ref.vf1[m][..], &mats_ref.rho1[m][..], &mats_ref.e1[m][..]);
@@ -227,12 +227,12 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
                 }
             });
         }
-        mats.vflux[di][m] = vflux;
-        mats.mflux[m] = mflux;
-        mats.eflux[m] = eflux;
+        mats.scratch.vflux[di][m] = vflux;
+        mats.scratch.mflux[m] = mflux;
+        mats.scratch.eflux[m] = eflux;
     }
     {
-        let mf = &mats.mflux;
+        let mf = &mats.scratch.mflux;
         par_rows(g, [&mut ws.mass_flux], fr, jr, |r, [out]| {
             let mf = r.at_each(mf, 0);
             for c in 0..r.n {
@@ -245,7 +245,7 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
     let post = &ws.post_vol;
     let (ir, jr2) = spans(dir, (0, na - 1), (0, nc - 1));
     for m in 0..nm {
-        let porous = mats.porosity[m].is_some();
+        let porous = mats.porosity.models[m].is_some();
         if porous {
             // W of every cell the update reads (its own and the donors one cell
             // along), once: three `exp` per cell otherwise.
@@ -258,9 +258,9 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
                 }
             });
         }
-        let [t0, t1, t2, t3, t4] = &mut mats.tmp;
+        let [t0, t1, t2, t3, t4] = &mut mats.scratch.tmp;
         let (vf, rho, e) = (&mats.vf1[m][..], &mats.rho1[m][..], &mats.e1[m][..]);
-        let (fv, fm, fe) = (&mats.vflux[di][m][..], &mats.mflux[m][..], &mats.eflux[m][..]);
+        let (fv, fm, fe) = (&mats.scratch.vflux[di][m][..], &mats.scratch.mflux[m][..], &mats.scratch.eflux[m][..]);
         let (a, ev, w) = (&mats.alpha1[m][..], &mats.epsv1[m][..], &ws.cell_a[..]);
         let outs = [&mut t0[..], &mut t1[..], &mut t2[..], &mut t3[..], &mut t4[..], &mut *rho_cell, &mut *e_cell];
         let (first_m, last_m) = (m == 0, m + 1 == nm);

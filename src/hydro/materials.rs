@@ -27,75 +27,112 @@ use crate::porosity::EpsAlpha;
 /// Volume fraction below which a material counts as absent.
 pub const F_EPS: f64 = 1e-12;
 
-/// Per-material fields at the start of the cycle (`0`) and during the step (`1`).
-#[derive(serde::Serialize, serde::Deserialize)]
-pub struct MaterialState {
-    pub names: Vec<String>,
-    /// Not in a checkpoint: rebuilt from the scene, whose hash the checkpoint holds.
-    #[serde(skip)]
-    pub eos: Vec<Eos>,
-    /// Minimum (most tensile) pressure of each material (Pa), if it can fail.
-    pub min_pressure: Vec<Option<f64>>,
-    pub vf0: Vec<Vec<f64>>,
-    pub rho0: Vec<Vec<f64>>,
-    pub e0: Vec<Vec<f64>>,
-    pub vf1: Vec<Vec<f64>>,
-    pub rho1: Vec<Vec<f64>>,
-    pub e1: Vec<Vec<f64>>,
-    /// Per-material pressure (Pa) and sound speed (m/s).
-    pub p: Vec<Vec<f64>>,
-    pub c: Vec<Vec<f64>>,
-    /// Per-material temperature (K) of level `0`, from the same EOS lookup as `p` and
-    /// `c`; kept only when something reads it (strength, tracers), else left at zero.
-    pub t: Vec<Vec<f64>>,
-    /// Tracers read `t` (set by the solver when tracers are attached).
-    pub temperature_for_tracers: bool,
-    /// Scratch of cell shape (per call).
-    pub tmp: [Vec<f64>; 5],
-    /// Tension events (void insertions) so far.
-    pub void_insertions: u64,
-    /// PLIC half-planes of each phase (materials, then void) in mixed cells.
-    pub planes: Vec<Vec<super::interface::HalfPlane>>,
-    /// Mixed-cell flags of the current sweep (1 = more than one phase present).
-    pub mixed: Vec<u8>,
-    /// Per-material face volume fluxes (m² per unit depth) of the last x sweep
-    /// (`[0]`) and y sweep (`[1]`), positive along +x / +y: what the
-    /// material-flux tracers move with.
-    pub vflux: [Vec<Vec<f64>>; 2],
-    /// Per-material mass (kg/m) and energy (J/m) face fluxes of the current sweep.
-    pub mflux: Vec<Vec<f64>>,
-    pub eflux: Vec<Vec<f64>>,
+/// How mixed cells share a step among their materials (scene keys
+/// `numerics.interface`, `numerics.mixed_cell_closure`, `numerics.mixed_cell_work`).
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct MixedCellClosure {
     /// Youngs PLIC (true) or donor-cell fractions (false) for mixed donors.
     pub plic: bool,
     /// Pressure-relaxation iterations after the equal-strain step (0 = off).
     pub relax_iterations: u32,
-    /// ε–α compaction model of each material (None: non-porous).
-    pub porosity: Vec<Option<EpsAlpha>>,
-    /// Distension α = ρ_s/ρ of porous materials at both levels (empty arrays for
-    /// non-porous materials).
-    pub alpha0: Vec<Vec<f64>>,
-    pub alpha1: Vec<Vec<f64>>,
-    /// Volumetric strain ε_v = ln(V/V₀) ≤ 0 in compression (dimensionless) of porous
-    /// materials at both levels, the history variable of the ε–α model.
-    pub epsv0: Vec<Vec<f64>>,
-    pub epsv1: Vec<Vec<f64>>,
-    /// Cell deviatoric stress, damage and plastic strain, when a material has strength.
-    pub stress: Option<super::strength_stage::StressState>,
     /// Every material of a void-free mixed cell does its P dV work against the cell's
     /// partial pressure instead of its own (SALEc-2D's choice; for comparison).
-    #[serde(default)]
     pub cell_work: bool,
-    /// Thermal volumetric expansion per unit specific energy, Γ₀/c₀² (kg/J), of each
-    /// porous material's solid at its reference state: the part Γ₀Δe/c₀² of a step's
-    /// volumetric strain that is the solid's thermal expansion, not pore collapse, is
-    /// left out of the strain that drives compaction (0: no correction).
-    #[serde(default)]
-    pub thermal_expansion: Vec<f64>,
+}
+
+impl Default for MixedCellClosure {
+    fn default() -> Self {
+        Self { plic: true, relax_iterations: 0, cell_work: false }
+    }
+}
+
+/// The ε–α compaction model of each material (None: non-porous) and the thermal
+/// volumetric expansion per unit specific energy, Γ₀/c₀² (kg/J), of each porous
+/// material's solid at its reference state: the part Γ₀Δe/c₀² of a step's volumetric
+/// strain that is the solid's thermal expansion, not pore collapse, is left out of the
+/// strain that drives compaction (0: no correction).
+#[derive(Clone, serde::Serialize, serde::Deserialize)]
+pub struct PorosityModels {
+    pub(super) models: Vec<Option<EpsAlpha>>,
+    pub(super) thermal_expansion: Vec<f64>,
+}
+
+/// Working arrays of the remap, rebuilt every sweep: nothing here carries physics
+/// from one cycle to the next except the last sweeps' volume fluxes, which the
+/// material-flux tracers of the same cycle move with.
+#[derive(serde::Serialize, serde::Deserialize)]
+pub(super) struct Scratch {
+    /// Arrays of cell shape (per call).
+    pub(super) tmp: [Vec<f64>; 5],
+    /// PLIC half-planes of each phase (materials, then void) in mixed cells.
+    pub(super) planes: Vec<Vec<super::interface::HalfPlane>>,
+    /// Mixed-cell flags of the current sweep (1 = more than one phase present).
+    pub(super) mixed: Vec<u8>,
+    /// Per-material face volume fluxes (m² per unit depth) of the last x sweep
+    /// (`[0]`) and y sweep (`[1]`), positive along +x / +y: what the
+    /// material-flux tracers move with.
+    pub(super) vflux: [Vec<Vec<f64>>; 2],
+    /// Per-material mass (kg/m) and energy (J/m) face fluxes of the current sweep.
+    pub(super) mflux: Vec<Vec<f64>>,
+    pub(super) eflux: Vec<Vec<f64>>,
+}
+
+/// The materials of a multi-material grid: their state in every cell, owned by the
+/// solver (other layers read it through accessors, and the scene set-up writes the
+/// initial level through [`MaterialState::level0_mut`]); the closure models that
+/// act on it (mixed cells, porosity, strength); and the remap's scratch.
+///
+/// Per-material fields exist at the start of the cycle (`0`) and during the step (`1`).
+#[derive(serde::Serialize, serde::Deserialize)]
+pub struct MaterialState {
+    pub(super) names: Vec<String>,
+    /// Not in a checkpoint: rebuilt from the scene, whose hash the checkpoint holds.
+    #[serde(skip)]
+    pub(super) eos: Vec<Eos>,
+    /// Minimum (most tensile) pressure of each material (Pa), if it can fail.
+    pub(super) min_pressure: Vec<Option<f64>>,
+    pub(super) vf0: Vec<Vec<f64>>,
+    pub(super) rho0: Vec<Vec<f64>>,
+    pub(super) e0: Vec<Vec<f64>>,
+    pub(super) vf1: Vec<Vec<f64>>,
+    pub(super) rho1: Vec<Vec<f64>>,
+    pub(super) e1: Vec<Vec<f64>>,
+    /// Per-material pressure (Pa) and sound speed (m/s).
+    pub(super) p: Vec<Vec<f64>>,
+    pub(super) c: Vec<Vec<f64>>,
+    /// Per-material temperature (K) of level `0`, from the same EOS lookup as `p` and
+    /// `c`; kept only when something reads it (strength, tracers), else left at zero.
+    pub(super) t: Vec<Vec<f64>>,
+    /// Tracers read `t` (set by the solver when tracers are attached).
+    pub(super) temperature_for_tracers: bool,
+    /// Distension α = ρ_s/ρ of porous materials at both levels (empty arrays for
+    /// non-porous materials).
+    pub(super) alpha0: Vec<Vec<f64>>,
+    pub(super) alpha1: Vec<Vec<f64>>,
+    /// Volumetric strain ε_v = ln(V/V₀) ≤ 0 in compression (dimensionless) of porous
+    /// materials at both levels, the history variable of the ε–α model.
+    pub(super) epsv0: Vec<Vec<f64>>,
+    pub(super) epsv1: Vec<Vec<f64>>,
+    /// Tension events (void insertions) so far.
+    pub(super) void_insertions: u64,
+    pub(super) closure: MixedCellClosure,
+    pub(super) porosity: PorosityModels,
+    /// Cell deviatoric stress, damage and plastic strain, when a material has strength.
+    pub(super) stress: Option<super::strength_stage::StressState>,
+    pub(super) scratch: Scratch,
+}
+
+/// Mutable views of one level of the per-material fields, for writing an initial
+/// state (scene set-up, seeded test states). Halos are the writer's to refill.
+pub struct LevelMut<'a> {
+    pub vf: &'a mut [Vec<f64>],
+    pub rho: &'a mut [Vec<f64>],
+    pub e: &'a mut [Vec<f64>],
 }
 
 impl MaterialState {
     /// Zeroed per-material arrays on `g`.
-    pub fn new(g: &Grid, names: Vec<String>, eos: Vec<Eos>, min_pressure: Vec<Option<f64>>) -> Self {
+    pub fn new(g: &Grid, names: Vec<String>, eos: Vec<Eos>, min_pressure: Vec<Option<f64>>, closure: MixedCellClosure) -> Self {
         let m = names.len();
         let z = || (0..m).map(|_| vec![0.0; g.len()]).collect::<Vec<_>>();
         Self {
@@ -112,24 +149,122 @@ impl MaterialState {
             c: z(),
             t: z(),
             temperature_for_tracers: false,
-            tmp: [vec![0.0; g.len()], vec![0.0; g.len()], vec![0.0; g.len()], vec![0.0; g.len()], vec![0.0; g.len()]],
-            void_insertions: 0,
-            planes: (0..=m).map(|_| vec![super::interface::HalfPlane { nx: 0.0, ny: 0.0, d: 0.0 }; g.len()]).collect(),
-            mixed: vec![0; g.len()],
-            vflux: [z(), z()],
-            mflux: z(),
-            eflux: z(),
-            plic: true,
-            relax_iterations: 0,
-            porosity: vec![None; m],
             alpha0: vec![Vec::new(); m],
             alpha1: vec![Vec::new(); m],
             epsv0: vec![Vec::new(); m],
             epsv1: vec![Vec::new(); m],
+            void_insertions: 0,
+            closure,
+            porosity: PorosityModels { models: vec![None; m], thermal_expansion: vec![0.0; m] },
             stress: None,
-            cell_work: false,
-            thermal_expansion: vec![0.0; m],
+            scratch: Scratch {
+                tmp: [vec![0.0; g.len()], vec![0.0; g.len()], vec![0.0; g.len()], vec![0.0; g.len()], vec![0.0; g.len()]],
+                planes: (0..=m).map(|_| vec![super::interface::HalfPlane { nx: 0.0, ny: 0.0, d: 0.0 }; g.len()]).collect(),
+                mixed: vec![0; g.len()],
+                vflux: [z(), z()],
+                mflux: z(),
+                eflux: z(),
+            },
         }
+    }
+
+    /// The materials' names, in material order.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// The equation of state of each material.
+    pub fn equations_of_state(&self) -> &[Eos] {
+        &self.eos
+    }
+
+    /// The equations of state, to replace a material's (own table copies, a restored run).
+    pub fn equations_of_state_mut(&mut self) -> &mut [Eos] {
+        &mut self.eos
+    }
+
+    /// Takes the equations of state of `fresh`, the same materials built from the
+    /// scene (a checkpoint holds no tables, only their hash).
+    pub fn restore_equations_of_state(&mut self, fresh: MaterialState) {
+        self.eos = fresh.eos;
+    }
+
+    /// Whether material `m` is porous (ε–α).
+    pub fn is_porous(&self, m: usize) -> bool {
+        self.porosity.models[m].is_some()
+    }
+
+    /// Volume fraction of material `m` in every cell (level 0, halos included).
+    pub fn volume_fraction(&self, m: usize) -> &[f64] {
+        &self.vf0[m]
+    }
+
+    /// Density (kg/m³) of material `m` in every cell (level 0); meaningless where absent.
+    pub fn density(&self, m: usize) -> &[f64] {
+        &self.rho0[m]
+    }
+
+    /// Specific internal energy (J/kg) of material `m` in every cell (level 0).
+    pub fn specific_energy(&self, m: usize) -> &[f64] {
+        &self.e0[m]
+    }
+
+    /// Pressure (Pa) of material `m` in every cell, from the last EOS evaluation.
+    pub fn pressure(&self, m: usize) -> &[f64] {
+        &self.p[m]
+    }
+
+    /// Sound speed (m/s) of material `m` in every cell, from the last EOS evaluation.
+    pub fn sound_speed(&self, m: usize) -> &[f64] {
+        &self.c[m]
+    }
+
+    /// Temperature (K) of material `m` in every cell, from the last level-0 EOS
+    /// evaluation; zero unless strength or tracers need it.
+    pub fn temperature(&self, m: usize) -> &[f64] {
+        &self.t[m]
+    }
+
+    /// Distension α of material `m` in every cell (level 0); empty if non-porous.
+    pub fn distension_field(&self, m: usize) -> &[f64] {
+        &self.alpha0[m]
+    }
+
+    /// Volumetric strain ε_v of the ε–α model of material `m` in every cell (level 0);
+    /// empty if non-porous.
+    pub fn volumetric_strain(&self, m: usize) -> &[f64] {
+        &self.epsv0[m]
+    }
+
+    /// The level-0 fields to write an initial state into.
+    pub fn level0_mut(&mut self) -> LevelMut<'_> {
+        LevelMut { vf: &mut self.vf0, rho: &mut self.rho0, e: &mut self.e0 }
+    }
+
+    /// The step's level-1 fields, to drive one stage on its own (a test that feeds
+    /// the `compaction` stage a strain history); the cycle writes them itself.
+    pub fn level1_mut(&mut self) -> LevelMut<'_> {
+        LevelMut { vf: &mut self.vf1, rho: &mut self.rho1, e: &mut self.e1 }
+    }
+
+    /// The strength model's stress state, if any material has strength.
+    pub fn stress(&self) -> Option<&super::strength_stage::StressState> {
+        self.stress.as_ref()
+    }
+
+    /// Gives the materials strength (deviatoric stress, damage, plastic strain).
+    pub fn set_strength(&mut self, stress: super::strength_stage::StressState) {
+        self.stress = Some(stress);
+    }
+
+    /// How mixed cells share a step.
+    pub fn closure(&self) -> MixedCellClosure {
+        self.closure
+    }
+
+    /// Tension failures (void insertions) so far.
+    pub fn void_insertions(&self) -> u64 {
+        self.void_insertions
     }
 
     pub fn count(&self) -> usize {
@@ -141,21 +276,24 @@ impl MaterialState {
         let f = |v: &[Vec<f64>]| v.iter().map(|a| a.capacity() * 8).sum::<usize>();
         let per_material = [&self.vf0, &self.rho0, &self.e0, &self.vf1, &self.rho1, &self.e1, &self.p, &self.c, &self.t]
             .iter()
-            .chain([&self.vflux[0], &self.vflux[1], &self.mflux, &self.eflux].iter())
+            .chain([&self.scratch.vflux[0], &self.scratch.vflux[1], &self.scratch.mflux, &self.scratch.eflux].iter())
             .chain([&self.alpha0, &self.alpha1, &self.epsv0, &self.epsv1].iter())
             .map(|v| f(v))
             .sum::<usize>();
-        let planes = self.planes.iter().map(|p| p.capacity() * std::mem::size_of::<super::interface::HalfPlane>()).sum::<usize>();
-        per_material + planes + f(&self.tmp) + self.mixed.capacity() + self.stress.as_ref().map_or(0, |s| s.memory_bytes())
+        let planes = self.scratch.planes.iter().map(|p| p.capacity() * std::mem::size_of::<super::interface::HalfPlane>()).sum::<usize>();
+        per_material + planes + f(&self.scratch.tmp) + self.scratch.mixed.capacity() + self.stress.as_ref().map_or(0, |s| s.memory_bytes())
     }
 
     /// Makes material `m` porous with the ε–α model; α starts at α0, ε_v at 0.
-    pub fn set_porous(&mut self, g: &Grid, m: usize, model: EpsAlpha) {
+    /// `thermal_expansion` is its solid's Γ₀/c₀² (kg/J), or 0 to drive compaction with
+    /// the whole volumetric strain ([`PorosityModels`]).
+    pub fn set_porous(&mut self, g: &Grid, m: usize, model: EpsAlpha, thermal_expansion: f64) {
         self.alpha0[m] = vec![model.alpha0; g.len()];
         self.alpha1[m] = vec![model.alpha0; g.len()];
         self.epsv0[m] = vec![0.0; g.len()];
         self.epsv1[m] = vec![0.0; g.len()];
-        self.porosity[m] = Some(model);
+        self.porosity.models[m] = Some(model);
+        self.porosity.thermal_expansion[m] = thermal_expansion;
     }
 
     /// Distension α of material `m` in cell `k` (level 0; 1 if non-porous).
@@ -165,7 +303,7 @@ impl MaterialState {
 
     /// Pressure P = P_s(αρ, e)/α (Pa) of material `m` in cell `k` (level 0).
     pub fn material_pressure(&self, m: usize, k: usize) -> f64 {
-        porous_state(&self.eos[m], self.porosity[m].as_ref(), self.rho0[m][k], self.e0[m][k], self.distension(m, k)).0
+        porous_state(&self.eos[m], self.porosity.models[m].as_ref(), self.rho0[m][k], self.e0[m][k], self.distension(m, k)).0
     }
 
     /// Temperature (K) of material `m` in cell `k` (level 0): that of its solid at
@@ -177,7 +315,7 @@ impl MaterialState {
 
     /// Whether any material is porous (the `compaction` stage runs).
     pub fn any_porous(&self) -> bool {
-        self.porosity.iter().any(Option::is_some)
+        self.porosity.models.iter().any(Option::is_some)
     }
 
     /// Per-material P, c (level `0` fields) and the cell's partial pressure
@@ -186,7 +324,7 @@ impl MaterialState {
         let with_t = self.needs_temperature();
         for m in 0..self.count() {
             let (vf, rho, e, eos, alpha) = (&self.vf0[m], &self.rho0[m], &self.e0[m], &self.eos[m], &self.alpha0[m]);
-            let ea = self.porosity[m].as_ref();
+            let ea = self.porosity.models[m].as_ref();
             let fields = (&vf[..], &rho[..], &e[..], &alpha[..]);
             if with_t {
                 crate::with_eos!(eos, model => present_rows(g, fields, [&mut self.p[m], &mut self.c[m], &mut self.t[m]], |rho, e, alpha, hint| {
@@ -220,7 +358,7 @@ impl MaterialState {
             // A stated limit, else the strength model's tension cut-off at the cell's damage.
             let pmin_at = |k: usize| fixed.or_else(|| stress.and_then(|s| s.min_pressure(m, k))).unwrap_or(f64::NEG_INFINITY);
             let (vf, rho, e, p, eos) = (&self.vf0[m], &self.rho0[m], &self.e0[m], &self.p[m], &self.eos[m]);
-            let (ea, alpha) = (self.porosity[m].as_ref(), &self.alpha0[m]);
+            let (ea, alpha) = (self.porosity.models[m].as_ref(), &self.alpha0[m]);
             // Rows in parallel, collected in row order: the same list for any thread count.
             let failed: Vec<(usize, [f64; 4])> = (0..g.ny as isize)
                 .into_par_iter()
@@ -276,7 +414,7 @@ impl MaterialState {
     /// `work` (J/m per cell, e.g. of anti-hourglass forces) is shared as the same
     /// specific heat by the cell's materials (`rho_cell`: the mean density).
     /// `p_cell` is the cells' partial pressure of the same level as `p_m`: with
-    /// [`MaterialState::cell_work`] every material of a void-free cell works against it.
+    /// [`MixedCellClosure::cell_work`] every material of a void-free cell works against it.
     #[allow(clippy::too_many_arguments)]
     pub fn mixed_pdv(&mut self, g: &Grid, dv: &[f64], q: &[f64], work: Option<&[f64]>, rho_cell: &[f64], p_cell: &[f64]) {
         let vol = g.cell_volume();
@@ -285,7 +423,7 @@ impl MaterialState {
         for m in 0..nm {
             let (vf0, p_all) = (&self.vf0, &self.p);
             let (rho, e, p, c) = (&self.rho0[m][..], &self.e0[m][..], &self.p[m][..], &self.c[m][..]);
-            let p_work_src = if self.cell_work { p_cell } else { p };
+            let p_work_src = if self.closure.cell_work { p_cell } else { p };
             par_rows(g, [&mut self.rho1[m], &mut self.e1[m], &mut self.vf1[m]], all.0, all.1, |r, [rho_new, e_new, vf_new]| {
                 let fr = r.at_each(vf0, 0);
                 let (own, rho, e, p, c, dv, q) = (fr[m], r.at(rho, 0), r.at(e, 0), r.at(p, 0), r.at(c, 0), r.at(dv, 0), r.at(q, 0));
@@ -335,7 +473,7 @@ impl MaterialState {
     pub fn eos_level1(&mut self, g: &Grid) {
         for m in 0..self.count() {
             let (vf, rho, e, eos, alpha) = (&self.vf1[m], &self.rho1[m], &self.e1[m], &self.eos[m], &self.alpha0[m]);
-            let ea = self.porosity[m].as_ref();
+            let ea = self.porosity.models[m].as_ref();
             crate::with_eos!(eos, model => present_rows(g, (vf, rho, e, alpha), [&mut self.p[m], &mut self.c[m]], |rho, e, alpha, hint| {
                 porous_state_hinted(model, ea, rho, e, alpha, hint).into()
             }));
@@ -382,7 +520,7 @@ impl MaterialState {
     /// halve a material's volume. Linearised, so iterated.
     pub fn relax_pressures(&mut self, g: &Grid) {
         let nm = self.count();
-        if self.relax_iterations == 0 || nm < 2 {
+        if self.closure.relax_iterations == 0 || nm < 2 {
             return;
         }
         let mut delta = vec![0.0; nm];
@@ -394,7 +532,7 @@ impl MaterialState {
                 if present < 2 || fsum < 1.0 - 1e-9 {
                     continue;
                 }
-                for _ in 0..self.relax_iterations {
+                for _ in 0..self.closure.relax_iterations {
                     let (mut num, mut den) = (0.0, 0.0);
                     for m in 0..nm {
                         let f = self.vf1[m][k];
@@ -424,7 +562,7 @@ impl MaterialState {
                         self.rho1[m][k] *= f / fnew;
                         self.vf1[m][k] = fnew;
                         let alpha = self.alpha0[m].get(k).copied().unwrap_or(1.0);
-                        let (p, c) = porous_state(&self.eos[m], self.porosity[m].as_ref(), self.rho1[m][k], self.e1[m][k], alpha);
+                        let (p, c) = porous_state(&self.eos[m], self.porosity.models[m].as_ref(), self.rho1[m][k], self.e1[m][k], alpha);
                         self.p[m][k] = p;
                         self.c[m][k] = c;
                     }
@@ -442,9 +580,9 @@ impl MaterialState {
     pub fn compaction(&mut self, g: &Grid) {
         let all = ((0, g.nx as isize - 1), (0, g.ny as isize - 1));
         for m in 0..self.count() {
-            let Some(ea) = self.porosity[m].clone() else { continue };
+            let Some(ea) = self.porosity.models[m].clone() else { continue };
             let (vf, r0, r1, a0, e0) = (&self.vf1[m], &self.rho0[m], &self.rho1[m], &self.alpha0[m], &self.epsv0[m]);
-            let theta = self.thermal_expansion.get(m).copied().unwrap_or(0.0);
+            let theta = self.porosity.thermal_expansion.get(m).copied().unwrap_or(0.0);
             let (u0, u1) = (&self.e0[m], &self.e1[m]);
             par_rows(g, [&mut self.alpha1[m], &mut self.epsv1[m]], all.0, all.1, |r, [a1, e1]| {
                 let (vf, r0, r1, a0, e0) = (r.at(vf, 0), r.at(r0, 0), r.at(r1, 0), r.at(a0, 0), r.at(e0, 0));

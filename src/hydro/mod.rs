@@ -278,7 +278,7 @@ pub fn stage_list(params: &Params, mats: Option<&MaterialState>, void_nodes: boo
         stages.push(Stage::VoidNodes(Pass::Lagrangian));
     }
     stages.extend([Stage::FluxCalc, Stage::PdvCorrect]);
-    if mats.is_some_and(|m| m.relax_iterations > 0) {
+    if mats.is_some_and(|m| m.closure.relax_iterations > 0) {
         stages.push(Stage::RelaxPressures);
     }
     if mats.is_some_and(MaterialState::any_porous) {
@@ -606,7 +606,7 @@ impl Solver {
             v_new: &s.yvel0,
             flux_x: &self.ws.vol_flux_x,
             flux_y: &self.ws.vol_flux_y,
-            material_flux: [&m.vflux[0], &m.vflux[1]],
+            material_flux: [&m.scratch.vflux[0], &m.scratch.vflux[1]],
             dt,
             periodic: [self.bc.x_low == crate::config::BoundaryKind::Periodic, self.bc.y_low == crate::config::BoundaryKind::Periodic],
         })

@@ -248,24 +248,24 @@ pub fn initial_state(scene: &Scene, g: &Grid, eos: &[Eos]) -> (State, Option<Mat
     let mut mats = multi.then(|| {
         let names = scene.materials.iter().map(|m| m.name.clone()).collect();
         let pmin = scene.materials.iter().map(|m| m.min_pressure).collect();
-        let mut ms = MaterialState::new(g, names, eos.to_vec(), pmin);
-        ms.plic = scene.numerics.interface == Interface::Plic;
-        ms.cell_work = scene.numerics.mixed_cell_work == crate::config::MixedCellWork::Cell;
-        ms.relax_iterations = match scene.numerics.mixed_cell_closure {
-            MixedCellClosure::EqualStrain => 0,
-            MixedCellClosure::PressureRelaxation => 3,
+        let closure = crate::hydro::materials::MixedCellClosure {
+            plic: scene.numerics.interface == Interface::Plic,
+            relax_iterations: match scene.numerics.mixed_cell_closure {
+                MixedCellClosure::EqualStrain => 0,
+                MixedCellClosure::PressureRelaxation => 3,
+            },
+            cell_work: scene.numerics.mixed_cell_work == crate::config::MixedCellWork::Cell,
         };
+        let mut ms = MaterialState::new(g, names, eos.to_vec(), pmin, closure);
         for (m, spec) in scene.materials.iter().enumerate() {
             if let Some(ps) = &spec.porosity {
-                ms.set_porous(g, m, porosity_model(ps));
-                if scene.numerics.compaction_thermal_strain {
-                    ms.thermal_expansion[m] = crate::porosity::thermal_expansion(&eos[m]);
-                }
+                let theta = if scene.numerics.compaction_thermal_strain { crate::porosity::thermal_expansion(&eos[m]) } else { 0.0 };
+                ms.set_porous(g, m, porosity_model(ps), theta);
             }
         }
         let strength: Vec<_> = scene.materials.iter().map(|m| m.strength.as_ref().map(|s| crate::config::strength_params(s).expect("validated"))).collect();
         if strength.iter().any(Option::is_some) {
-            ms.stress = Some(crate::hydro::strength_stage::StressState::new(g, strength));
+            ms.set_strength(crate::hydro::strength_stage::StressState::new(g, strength));
         }
         ms
     });
@@ -277,15 +277,16 @@ pub fn initial_state(scene: &Scene, g: &Grid, eos: &[Eos]) -> (State, Option<Mat
             st.density0[k] = mass / cnt;
             st.energy0[k] = if mass > 0.0 { energy / mass } else { 0.0 };
             if let Some(ms) = mats.as_mut() {
+                let ms = ms.level0_mut();
                 for m in 0..eos.len() {
                     if sm.count[m] > 0.0 {
-                        ms.vf0[m][k] = sm.count[m] / cnt;
-                        ms.rho0[m][k] = sm.mass[m] / sm.count[m];
-                        ms.e0[m][k] = sm.energy[m] / sm.mass[m];
+                        ms.vf[m][k] = sm.count[m] / cnt;
+                        ms.rho[m][k] = sm.mass[m] / sm.count[m];
+                        ms.e[m][k] = sm.energy[m] / sm.mass[m];
                     } else {
                         // Absent: keep a reference state so that a later arrival has
                         // sensible neighbours to read.
-                        ms.rho0[m][k] = eos[m].reference_density();
+                        ms.rho[m][k] = eos[m].reference_density();
                     }
                 }
             }
@@ -330,8 +331,8 @@ fn deposit(st: &mut State, mut mats: Option<&mut MaterialState>, g: &Grid, dep: 
         let k = g.c(i, j);
         st.energy0[k] += dep.energy / mass;
         if let Some(ms) = mats.as_deref_mut() {
-            for m in 0..ms.count() {
-                ms.e0[m][k] += dep.energy / mass;
+            for e in ms.level0_mut().e.iter_mut() {
+                e[k] += dep.energy / mass;
             }
         }
     }

@@ -162,14 +162,14 @@ impl Floors {
     pub fn of(s: &Solver) -> Self {
         let m = s.materials.as_ref().expect("stability cases have per-material state");
         let energy = m
-            .eos
+            .equations_of_state()
             .iter()
             .map(|e| match e {
                 Eos::Table(t) => t.data().e.iter().copied().fold(f64::INFINITY, f64::min) - ENERGY_SLACK,
                 _ => f64::NEG_INFINITY,
             })
             .collect();
-        let density = m.eos.iter().map(|e| e.reference_density()).collect();
+        let density = m.equations_of_state().iter().map(|e| e.reference_density()).collect();
         Self { energy, density }
     }
 }
@@ -190,8 +190,8 @@ pub fn inspect(s: &Solver, floors: &Floors) -> Result<Extremes, String> {
             }
             let mut sum = 0.0;
             for n in 0..m.count() {
-                let (f, rho, e) = (m.vf0[n][k], m.rho0[n][k], m.e0[n][k]);
-                let name = &m.names[n];
+                let (f, rho, e) = (m.volume_fraction(n)[k], m.density(n)[k], m.specific_energy(n)[k]);
+                let name = &m.names()[n];
                 if !f.is_finite() {
                     return Err(format!("{}: {name} volume fraction {f}", at()));
                 }
@@ -224,7 +224,7 @@ pub fn inspect(s: &Solver, floors: &Floors) -> Result<Extremes, String> {
                 return Err(format!("{}: volume fractions sum to 1 + {:e} (tolerance {FRACTION_TOL:e})", at(), sum - 1.0));
             }
             ext.fraction_excess = ext.fraction_excess.max(sum - 1.0);
-            if let Some(t) = &m.stress {
+            if let Some(t) = m.stress() {
                 for (what, a) in [("s_xx", &t.sxx), ("s_yy", &t.syy), ("s_xy", &t.sxy), ("s_zz", &t.szz), ("damage", &t.damage)] {
                     if !a[k].is_finite() {
                         return Err(format!("{}: deviatoric stress {what} = {}", at(), a[k]));
@@ -563,7 +563,7 @@ pub fn scene(case: &Case) -> Result<Scene, SceneError> {
 /// belong to this case alone (clones of one table share their counters).
 fn own_tables(s: &mut Solver) {
     let m = s.materials.as_mut().expect("per-material state");
-    for e in &mut m.eos {
+    for e in m.equations_of_state_mut() {
         if let Eos::Table(t) = e {
             let fresh = crate::eos::table::TableEos::new(t.data().clone(), t.source()).expect("a table that loaded once validates again");
             *e = Eos::Table(fresh.with_sound_floor(t.sound_floor()));
@@ -572,7 +572,7 @@ fn own_tables(s: &mut Solver) {
 }
 
 fn clamps(s: &Solver) -> u64 {
-    s.materials.as_ref().map_or(0, |m| m.eos.iter().filter_map(|e| e.clamps()).map(|c| c.total()).sum())
+    s.materials.as_ref().map_or(0, |m| m.equations_of_state().iter().filter_map(|e| e.clamps()).map(|c| c.total()).sum())
 }
 
 /// Seeds a sliver of volume fraction `f` of the neighbouring phase into every cell
@@ -586,32 +586,34 @@ pub fn seed_slivers(s: &mut Solver, f: f64) {
     let m = s.materials.as_mut().expect("per-material state");
     let nm = m.count();
     let (rho_s, e_s) = solid_300("dunite");
-    let pure: Vec<Vec<bool>> = (0..=nm).map(|n| (0..g.len()).map(|k| phase(&m.vf0, n, k) > F_EPS).collect()).collect();
+    let alpha: Vec<Vec<f64>> = (0..nm).map(|n| (0..g.len()).map(|k| m.distension(n, k)).collect()).collect();
+    let level0 = m.level0_mut();
+    let (vf, rho, e) = (level0.vf, level0.rho, level0.e);
+    let pure: Vec<Vec<bool>> = (0..=nm).map(|n| (0..g.len()).map(|k| phase(vf, n, k) > F_EPS).collect()).collect();
     for j in 0..g.ny as isize {
         for i in 0..g.nx as isize {
             let k = g.c(i, j);
             let neighbours = [g.c(i - 1, j), g.c(i + 1, j), g.c(i, j - 1), g.c(i, j + 1)];
-            let main = (0..nm).max_by(|&a, &b| m.vf0[a][k].total_cmp(&m.vf0[b][k])).expect("materials");
-            if m.vf0[main][k] < 1.0 - 1e-12 {
+            let main = (0..nm).max_by(|&a, &b| vf[a][k].total_cmp(&vf[b][k])).expect("materials");
+            if vf[main][k] < 1.0 - 1e-12 {
                 continue; // already mixed
             }
             let Some(other) = (0..=nm).find(|&n| n != main && neighbours.iter().any(|&kn| pure[n][kn])) else { continue };
-            m.vf0[main][k] -= f;
+            vf[main][k] -= f;
             if other < nm {
-                m.vf0[other][k] = f;
-                let alpha = m.distension(other, k);
-                m.rho0[other][k] = rho_s / alpha;
-                m.e0[other][k] = e_s;
+                vf[other][k] = f;
+                rho[other][k] = rho_s / alpha[other][k];
+                e[other][k] = e_s;
             }
             let (mass, energy) = (0..nm).fold((0.0, 0.0), |(ms, en), n| {
-                let mn = m.vf0[n][k] * m.rho0[n][k];
-                (ms + mn, en + mn * m.e0[n][k])
+                let mn = vf[n][k] * rho[n][k];
+                (ms + mn, en + mn * e[n][k])
             });
             s.state.density0[k] = mass;
             s.state.energy0[k] = energy / mass;
         }
     }
-    for a in m.vf0.iter_mut().chain(m.rho0.iter_mut()).chain(m.e0.iter_mut()) {
+    for a in vf.iter_mut().chain(rho.iter_mut()).chain(e.iter_mut()) {
         s.bc.fill_cells(&g, a);
     }
     s.bc.fill_cells(&g, &mut s.state.density0);
@@ -694,7 +696,7 @@ pub fn run_case(case: &Case) -> CaseReport {
     r.model_time = s.state.time;
     r.mass_outflow = s.mass_outflow / initial.mass;
     r.eos_clamps = clamps(&s);
-    r.tension_failures = s.materials.as_ref().map_or(0, |m| m.void_insertions);
+    r.tension_failures = s.materials.as_ref().map_or(0, |m| m.void_insertions());
     r.wall_seconds = wall.elapsed().as_secs_f64();
     r.failure = outcome.err();
     r

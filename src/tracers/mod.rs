@@ -86,9 +86,9 @@ impl Tracers {
                 let (x, y) = (g.x0 + (ii as f64 + 0.5) * sx, g.y0 + (jj as f64 + 0.5) * sy);
                 let Some(k) = cell_of(g, x, y) else { continue };
                 let Some(m) = dominant_material(mats, k) else { continue };
-                let volume = sx * sy * mats.vf0[m][k];
+                let volume = sx * sy * mats.volume_fraction(m)[k];
                 let state = own_state(mats, m, k);
-                t.push(x, y, m as u16, plate_of(x, y), mats.rho0[m][k] * volume, volume, state);
+                t.push(x, y, m as u16, plate_of(x, y), mats.density(m)[k] * volume, volume, state);
             }
         }
         t
@@ -215,12 +215,12 @@ impl Tracers {
                     Motion::Material => flow.by_material_flux_in_cell(g, mats, m, x[n], y[n]),
                 };
                 (x[n], y[n]) = (nx, ny);
-                let Some(k) = cell.map(|(i, j)| g.c(i, j)).filter(|&k| mats.vf0[m][k] > F_EPS) else {
+                let Some(k) = cell.map(|(i, j)| g.c(i, j)).filter(|&k| mats.volume_fraction(m)[k] > F_EPS) else {
                     (p[n], t[n], phi[n]) = (f64::NAN, f64::NAN, f64::NAN);
                     continue;
                 };
                 (p[n], t[n], phi[n]) = state(m, k);
-                vol[n] = mass[n] / mats.rho0[m][k];
+                vol[n] = mass[n] / mats.density(m)[k];
                 if p[n] > pp[n] {
                     (pp[n], ppt[n]) = (p[n], time);
                 }
@@ -236,7 +236,7 @@ impl Tracers {
         if self.is_empty() {
             return 0.0;
         }
-        let out = (0..self.len()).filter(|&n| cell_of(g, self.x[n], self.y[n]).is_none_or(|k| mats.vf0[self.material[n] as usize][k] <= F_EPS)).count();
+        let out = (0..self.len()).filter(|&n| cell_of(g, self.x[n], self.y[n]).is_none_or(|k| mats.volume_fraction(self.material[n] as usize)[k] <= F_EPS)).count();
         out as f64 / self.len() as f64
     }
 }
@@ -251,14 +251,14 @@ pub fn cell_of(g: &Grid, x: f64, y: f64) -> Option<usize> {
 const CHUNK: usize = 1024;
 
 fn dominant_material(mats: &MaterialState, k: usize) -> Option<usize> {
-    (0..mats.count()).filter(|&m| mats.vf0[m][k] > F_EPS).max_by(|&a, &b| mats.vf0[a][k].total_cmp(&mats.vf0[b][k]).then(b.cmp(&a)))
+    (0..mats.count()).filter(|&m| mats.volume_fraction(m)[k] > F_EPS).max_by(|&a, &b| mats.volume_fraction(a)[k].total_cmp(&mats.volume_fraction(b)[k]).then(b.cmp(&a)))
 }
 
 /// (P, T, porosity) of material `m` in cell `k` (porosity 0 if non-porous).
 /// The pressure and temperature cached by the level-0 EOS (`MaterialState::eos`):
 /// the same values as [`own_state`].
 fn cached_state(mats: &MaterialState, m: usize, k: usize) -> (f64, f64, f64) {
-    (mats.p[m][k], mats.t[m][k], 1.0 - 1.0 / mats.distension(m, k))
+    (mats.pressure(m)[k], mats.temperature(m)[k], 1.0 - 1.0 / mats.distension(m, k))
 }
 
 /// The volume-fraction mean temperature (K) of the materials present in cell `k`
@@ -266,9 +266,9 @@ fn cached_state(mats: &MaterialState, m: usize, k: usize) -> (f64, f64, f64) {
 fn cell_temperature(mats: &MaterialState, k: usize) -> f64 {
     let (mut ft, mut f) = (0.0, 0.0);
     for m in 0..mats.count() {
-        let vf = mats.vf0[m][k];
+        let vf = mats.volume_fraction(m)[k];
         if vf > F_EPS {
-            ft += vf * mats.t[m][k];
+            ft += vf * mats.temperature(m)[k];
             f += vf;
         }
     }

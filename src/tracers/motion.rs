@@ -103,7 +103,7 @@ impl Flow<'_> {
         let vx = face_velocity([self.flux_x[k], self.flux_x[k + 1]], [own_x[k], own_x[k + 1]], xi, g.dy * self.dt);
         let vy = face_velocity([self.flux_y[k], self.flux_y[k + s]], [own_y[k], own_y[k + s]], eta, g.dx * self.dt);
         let (mut nx, mut ny) = self.wrap(g, x + vx * self.dt, y + vy * self.dt);
-        let has = |k: usize| mats.vf0[m][k] > F_EPS;
+        let has = |k: usize| mats.volume_fraction(m)[k] > F_EPS;
         // Guard 1: no entering a cell without the material.
         let mut cell = cell_ij(g, nx, ny);
         if cell.is_none_or(|(i1, j1)| (i1, j1) != (i, j) && !has(g.c(i1, j1))) {
@@ -137,7 +137,7 @@ impl Flow<'_> {
             .iter()
             .filter(|(out, (di, dj))| {
                 let (ni, nj) = (i + di, j + dj);
-                *out > 0.0 && ni >= 0 && nj >= 0 && ni < g.nx as isize && nj < g.ny as isize && mats.vf0[m][g.c(ni, nj)] > F_EPS
+                *out > 0.0 && ni >= 0 && nj >= 0 && ni < g.nx as isize && nj < g.ny as isize && mats.volume_fraction(m)[g.c(ni, nj)] > F_EPS
             })
             .max_by(|a, b| a.0.total_cmp(&b.0))
             .map(|&(_, (di, dj))| match (di, dj) {

@@ -4,6 +4,7 @@
 #![allow(dead_code)]
 
 use mesoshock::hydro::Solver;
+use mesoshock::hydro::materials::MaterialState;
 use mesoshock::scenes::parse_scene;
 use mesoshock::setup;
 use std::path::{Path, PathBuf};
@@ -55,9 +56,11 @@ pub fn read_f64(file: &hdf5_reader::Hdf5File, path: &str) -> Vec<f64> {
 /// Every level-0 field of a solver's state, cell and per material, as raw bits.
 pub fn state_bits(s: &Solver) -> Vec<u64> {
     let st = &s.state;
-    let mut fields: Vec<&Vec<f64>> = vec![&st.density0, &st.energy0, &st.xvel0, &st.yvel0];
+    let mut fields: Vec<&[f64]> = vec![&st.density0, &st.energy0, &st.xvel0, &st.yvel0];
     if let Some(m) = &s.materials {
-        fields.extend(m.vf0.iter().chain(&m.rho0).chain(&m.e0).chain(&m.alpha0).chain(&m.epsv0));
+        for f in [MaterialState::volume_fraction, MaterialState::density, MaterialState::specific_energy, MaterialState::distension_field, MaterialState::volumetric_strain] {
+            fields.extend((0..m.count()).map(|n| f(m, n)));
+        }
     }
     fields.iter().flat_map(|f| f.iter().map(|x| x.to_bits())).collect()
 }
