@@ -11,10 +11,10 @@ use mesoshock::scenes::parse_scene_in;
 use mesoshock::setup;
 use std::path::Path;
 
-#[path = "support/refdata.rs"]
-mod refdata;
 #[path = "support/common.rs"]
 mod common;
+#[path = "support/refdata.rs"]
+mod refdata;
 use refdata::vendored;
 
 /// Dunite flyer at 1 km/s onto dunite at rest, both on `table`.

@@ -141,7 +141,6 @@ fn bad_cases_are_errors() {
     }
 }
 
-
 #[test]
 fn cli_reads_results_by_column_name_and_reports_errors() {
     let dir = tempfile::tempdir().unwrap();

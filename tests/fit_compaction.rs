@@ -66,7 +66,6 @@ fn perturbed_data_give_a_finite_uncertainty() {
     assert!(f.cost > 1e-5);
 }
 
-
 #[test]
 fn cli_fits_a_csv_and_reports_bad_input() {
     let eos = dunite();

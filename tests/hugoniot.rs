@@ -13,7 +13,20 @@ fn dunite() -> Eos {
 }
 
 fn porous_dunite(phi0: f64, alpha_x: f64) -> Hugoniot {
-    Hugoniot::new(dunite(), Some(mesoshock::porosity::EpsAlpha::try_from(mesoshock::porosity::EpsAlphaSpec { porosity: phi0, eps_e: -1e-5, kappa: 0.98, alpha_x: alpha_x, chi: 1.0 }).unwrap())).unwrap()
+    Hugoniot::new(
+        dunite(),
+        Some(
+            mesoshock::porosity::EpsAlpha::try_from(mesoshock::porosity::EpsAlphaSpec {
+                porosity: phi0,
+                eps_e: -1e-5,
+                kappa: 0.98,
+                alpha_x: alpha_x,
+                chi: 1.0,
+            })
+            .unwrap(),
+        ),
+    )
+    .unwrap()
 }
 
 #[derive(Parser)]

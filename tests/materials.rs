@@ -1,10 +1,10 @@
 //! Several materials in one grid: interface-preserving advection, two-material
 //! shock tubes, unlike-material impact, free surfaces and void.
 
-#[path = "support/riemann.rs"]
-mod riemann;
 #[path = "support/common.rs"]
 mod common;
+#[path = "support/riemann.rs"]
+mod riemann;
 
 use mesoshock::eos::EquationOfState;
 use mesoshock::hydro::Solver;

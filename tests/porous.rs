@@ -10,7 +10,6 @@ use std::process::Command;
 mod common;
 use common::solver;
 
-
 /// `mesoshock hugoniot … --json` for a symmetric impact: (u_p, U_s, P, ρ, α, T).
 fn hugoniot_symmetric(v: f64, phi: f64, alpha_x: f64) -> (f64, f64, f64, f64, f64, f64) {
     let out = Command::new(env!("CARGO_BIN_EXE_mesoshock"))
@@ -209,7 +208,13 @@ fn a_homogeneous_cell_follows_the_eps_alpha_curve_loading_and_unloading() {
     let (phi, eps_e, kappa, alpha_x) = (0.7, -1e-5, 0.98, 1.06);
     let alpha0 = 1.0 / (1.0 - phi);
     let mut m = MaterialState::new(&g, vec!["matrix".into()], vec![eos], vec![None], MixedCellClosure::default());
-    m.set_porous(&g, 0, mesoshock::porosity::EpsAlpha::try_from(mesoshock::porosity::EpsAlphaSpec { porosity: phi, eps_e: eps_e, kappa: kappa, alpha_x: alpha_x, chi: 1.0 }).unwrap(), 0.0);
+    m.set_porous(
+        &g,
+        0,
+        mesoshock::porosity::EpsAlpha::try_from(mesoshock::porosity::EpsAlphaSpec { porosity: phi, eps_e: eps_e, kappa: kappa, alpha_x: alpha_x, chi: 1.0 })
+            .unwrap(),
+        0.0,
+    );
     let k = g.c(0, 0);
     let rho00 = 3320.0 / alpha0;
     let mut eps = 0.0f64;
@@ -420,7 +425,10 @@ fn a_strong_disk_in_a_porous_matrix_keeps_its_shape_at_low_speed() {
     let mut aspects = Vec::new();
     let matrix = mesoshock::analysis::Hugoniot::new(
         mesoshock::eos::Eos::Table(mesoshock::eos::library::load("dunite", std::path::Path::new(".")).unwrap()),
-        Some(mesoshock::porosity::EpsAlpha::try_from(mesoshock::porosity::EpsAlphaSpec { porosity: 0.7, eps_e: -1e-5, kappa: 0.98, alpha_x: 1.0, chi: 1.0 }).unwrap()),
+        Some(
+            mesoshock::porosity::EpsAlpha::try_from(mesoshock::porosity::EpsAlphaSpec { porosity: 0.7, eps_e: -1e-5, kappa: 0.98, alpha_x: 1.0, chi: 1.0 })
+                .unwrap(),
+        ),
     )
     .unwrap()
     .with_thermal_strain();

@@ -111,7 +111,6 @@ fn bin_statistics_are_exact() {
     assert!(four.iter().all(|b| b.count == 1 && b.peak_pressure.1 == 0.0));
 }
 
-
 #[test]
 fn cli_filters_plates_writes_a_plot_and_reports_errors() {
     let (dir, path, _) = read();

@@ -123,7 +123,8 @@ fn slivers_are_seeded_on_every_interface() {
     stability::seed_slivers(&mut s, 1e-6);
     let g = s.state.grid.clone();
     let m = s.materials.as_ref().unwrap();
-    let count = |n: usize| (0..g.ny as isize).flat_map(|j| (0..g.nx as isize).map(move |i| (i, j))).filter(|&(i, j)| m.volume_fraction(n)[g.c(i, j)] == 1e-6).count();
+    let count =
+        |n: usize| (0..g.ny as isize).flat_map(|j| (0..g.nx as isize).map(move |i| (i, j))).filter(|&(i, j)| m.volume_fraction(n)[g.c(i, j)] == 1e-6).count();
     let (matrix, chondrule) = (count(0), count(1));
     eprintln!("{matrix} matrix and {chondrule} chondrule slivers");
     assert!(matrix >= 8 && chondrule >= 8);

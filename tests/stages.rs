@@ -76,13 +76,30 @@ fn the_cycle_runs_its_stage_list_and_nothing_else() {
         (
             "two fluids, pressure relaxation",
             shipped("configs/verification/water_air.toml", &[]),
-            [vec!["eos", "viscosity", "timestep", "pdv_predict", "accelerate", "void_nodes", "flux_calc", "pdv_correct", "relax_pressures"], remap("materials", &[])].concat(),
+            [
+                vec!["eos", "viscosity", "timestep", "pdv_predict", "accelerate", "void_nodes", "flux_calc", "pdv_correct", "relax_pressures"],
+                remap("materials", &[]),
+            ]
+            .concat(),
         ),
         (
             "strength, porosity, tracers",
             shipped("configs/bench/planar_porous.toml", &[]),
             [
-                vec!["eos", "void_insertion", "viscosity", "longitudinal_speed", "timestep", "strength", "pdv_predict", "accelerate", "void_nodes", "flux_calc", "pdv_correct", "compaction"],
+                vec![
+                    "eos",
+                    "void_insertion",
+                    "viscosity",
+                    "longitudinal_speed",
+                    "timestep",
+                    "strength",
+                    "pdv_predict",
+                    "accelerate",
+                    "void_nodes",
+                    "flux_calc",
+                    "pdv_correct",
+                    "compaction",
+                ],
                 remap("materials", &["tracers"]),
             ]
             .concat(),
@@ -91,7 +108,20 @@ fn the_cycle_runs_its_stage_list_and_nothing_else() {
             "q with the longitudinal speed",
             shipped("configs/bench/planar_porous.toml", &["numerics.viscosity_sound_speed=\"longitudinal\""]),
             [
-                vec!["eos", "void_insertion", "longitudinal_speed", "viscosity", "timestep", "strength", "pdv_predict", "accelerate", "void_nodes", "flux_calc", "pdv_correct", "compaction"],
+                vec![
+                    "eos",
+                    "void_insertion",
+                    "longitudinal_speed",
+                    "viscosity",
+                    "timestep",
+                    "strength",
+                    "pdv_predict",
+                    "accelerate",
+                    "void_nodes",
+                    "flux_calc",
+                    "pdv_correct",
+                    "compaction",
+                ],
                 remap("materials", &["tracers"]),
             ]
             .concat(),
@@ -100,7 +130,20 @@ fn the_cycle_runs_its_stage_list_and_nothing_else() {
             "mesoscale reference: void, two materials, strength, porosity, tracers",
             reference_small(),
             [
-                vec!["eos", "void_insertion", "viscosity", "longitudinal_speed", "timestep", "strength", "pdv_predict", "accelerate", "void_nodes", "flux_calc", "pdv_correct", "compaction"],
+                vec![
+                    "eos",
+                    "void_insertion",
+                    "viscosity",
+                    "longitudinal_speed",
+                    "timestep",
+                    "strength",
+                    "pdv_predict",
+                    "accelerate",
+                    "void_nodes",
+                    "flux_calc",
+                    "pdv_correct",
+                    "compaction",
+                ],
                 remap("materials", &["tracers"]),
             ]
             .concat(),
@@ -115,7 +158,10 @@ fn the_cycle_runs_its_stage_list_and_nothing_else() {
 /// `mesoshock check` prints the list the cycle runs.
 #[test]
 fn check_prints_the_list_that_runs() {
-    for (path, solver) in [("configs/verification/water_air.toml", shipped("configs/verification/water_air.toml", &[])), ("configs/bench/planar_porous.toml", shipped("configs/bench/planar_porous.toml", &[]))] {
+    for (path, solver) in [
+        ("configs/verification/water_air.toml", shipped("configs/verification/water_air.toml", &[])),
+        ("configs/bench/planar_porous.toml", shipped("configs/bench/planar_porous.toml", &[])),
+    ] {
         let out = common::bin().arg("check").arg(common::repo(path)).output().unwrap();
         assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
         let text = String::from_utf8_lossy(&out.stdout);

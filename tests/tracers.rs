@@ -183,7 +183,8 @@ fn reference_scene_tracer_fidelity() {
     let m = s.materials.as_ref().unwrap();
     let report = |t: &Tracers| {
         let inside: Vec<usize> = (0..t.len()).filter(|&n| mesoshock::tracers::cell_of(&g, t.x[n], t.y[n]).is_some()).collect();
-        let out = inside.iter().filter(|&&n| m.volume_fraction(t.material[n] as usize)[mesoshock::tracers::cell_of(&g, t.x[n], t.y[n]).unwrap()] <= 1e-12).count();
+        let out =
+            inside.iter().filter(|&&n| m.volume_fraction(t.material[n] as usize)[mesoshock::tracers::cell_of(&g, t.x[n], t.y[n]).unwrap()] <= 1e-12).count();
         let out_chondrule =
             inside.iter().filter(|&&n| t.material[n] == 1 && m.volume_fraction(1)[mesoshock::tracers::cell_of(&g, t.x[n], t.y[n]).unwrap()] <= 1e-12).count();
         eprintln!(

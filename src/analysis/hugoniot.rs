@@ -494,7 +494,8 @@ pub fn run(args: &HugoniotArgs) -> Result<String, String> {
     if !(args.chi.is_finite() && args.chi > 0.0 && args.chi <= 1.0) {
         return Err(format!("--chi {}: must lie in (0, 1]", args.chi));
     }
-    let model = EpsAlpha::try_from(EpsAlphaSpec { porosity: phi0, eps_e: args.eps_e, kappa: args.kappa, alpha_x: 1.0, chi: args.chi }).map_err(|e| format!("--porosity {phi0}: {e}"))?;
+    let model = EpsAlpha::try_from(EpsAlphaSpec { porosity: phi0, eps_e: args.eps_e, kappa: args.kappa, alpha_x: 1.0, chi: args.chi })
+        .map_err(|e| format!("--porosity {phi0}: {e}"))?;
     let alpha_e = model.alpha_e();
     if !(args.alpha_x.is_finite() && args.alpha_x >= 1.0 && args.alpha_x <= alpha_e) {
         return Err(format!(

@@ -110,7 +110,14 @@ pub fn validate(s: &Scene) -> Check {
         }
         validate_eos(&format!("{key}.eos"), &m.eos)?;
         if let Some(ps) = &m.porosity {
-            crate::porosity::EpsAlpha::try_from(crate::porosity::EpsAlphaSpec { porosity: ps.porosity, eps_e: ps.eps_e, kappa: ps.kappa, alpha_x: ps.alpha_x, chi: ps.chi }).map_err(|e| (format!("{key}.porosity"), e))?;
+            crate::porosity::EpsAlpha::try_from(crate::porosity::EpsAlphaSpec {
+                porosity: ps.porosity,
+                eps_e: ps.eps_e,
+                kappa: ps.kappa,
+                alpha_x: ps.alpha_x,
+                chi: ps.chi,
+            })
+            .map_err(|e| (format!("{key}.porosity"), e))?;
         }
         if let Some(ss) = &m.strength {
             strength_params(ss).map_err(|e| (format!("{key}.strength"), e))?;

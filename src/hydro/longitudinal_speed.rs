@@ -57,4 +57,3 @@ fn longitudinal_speed(params: &[Option<crate::strength::StrengthParams>], (vf, r
         c_cell[i] = c_cell[i].max(longitudinal);
     }
 }
-

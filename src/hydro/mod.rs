@@ -15,26 +15,26 @@
 //! thing, says what it reads and writes, and fills the halos of what it writes.
 
 mod accelerate;
-mod compaction;
-mod longitudinal_speed;
-mod relax_pressures;
-mod reset_field;
-mod tracer_stage;
-mod void_insertion;
 mod advec_cell;
 mod advec_materials;
 mod advec_mom;
+mod compaction;
 pub mod diagnostics;
 mod eos_update;
 mod flux_calc;
 mod hourglass;
 pub mod interface;
 pub mod kernel;
+mod longitudinal_speed;
 pub mod materials;
 mod pdv;
+mod relax_pressures;
+mod reset_field;
 pub mod strength_stage;
 mod timestep;
+mod tracer_stage;
 mod viscosity;
+mod void_insertion;
 pub mod void_nodes;
 
 pub use diagnostics::Totals;

@@ -193,8 +193,8 @@ impl StressState {
 
 #[cfg(test)]
 mod tests {
-    use crate::scenes::parse_scene;
     use crate::hydro::Solver;
+    use crate::scenes::parse_scene;
 
     /// A strong flyer whose back face is an outflow boundary: matter enters the grid
     /// there from the ghost cells, so the remap reads the ghosts of every stress field.

@@ -18,7 +18,16 @@ impl super::Solver {
             // The q of the state the tracers observe (the next cycle's, before its
             // longitudinal sound speed): the same formula as stage `viscosity`.
             let (s, p) = (&self.state, &self.params);
-            super::viscosity::viscosity(&s.grid, p.viscosity_linear, p.viscosity_quadratic, &s.density0, &s.soundspeed, &s.xvel0, &s.yvel0, &mut self.ws.cell_b);
+            super::viscosity::viscosity(
+                &s.grid,
+                p.viscosity_linear,
+                p.viscosity_quadratic,
+                &s.density0,
+                &s.soundspeed,
+                &s.xvel0,
+                &s.yvel0,
+                &mut self.ws.cell_b,
+            );
         }
         if let (Some(flow), Some(m)) = (self.tracer_flow(cx.dt), self.materials.as_ref()) {
             let q = t.record_viscosity.then_some(&self.ws.cell_b[..]);

@@ -95,7 +95,6 @@ impl TryFrom<EpsAlphaSpec> for EpsAlpha {
 }
 
 impl EpsAlpha {
-
     /// Validates and builds: α_0 ≥ 1, ε_e ≤ 0, κ > 0, χ in (0, 1], 1 ≤ α_x ≤ α_e.
     /// α_0 = 1 is a non-porous material (α stays 1; α_x must then be 1).
     pub fn new(alpha0: f64, eps_e: f64, kappa: f64, alpha_x: f64, chi: f64) -> Result<Self, String> {

@@ -95,7 +95,8 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
     if !(m.porosity.is_finite() && (0.0..1.0).contains(&m.porosity)) {
         return Err(err("matrix.porosity", format!("value {}: must lie in [0, 1) (the initial pore volume fraction)", m.porosity)));
     }
-    crate::porosity::EpsAlpha::try_from(crate::porosity::EpsAlphaSpec { porosity: m.porosity, eps_e: m.eps_e, kappa: m.kappa, alpha_x: m.alpha_x, chi: m.chi }).map_err(|e| err("matrix", e))?;
+    crate::porosity::EpsAlpha::try_from(crate::porosity::EpsAlphaSpec { porosity: m.porosity, eps_e: m.eps_e, kappa: m.kappa, alpha_x: m.alpha_x, chi: m.chi })
+        .map_err(|e| err("matrix", e))?;
     let [d_min, d_max] = spec.chondrules.diameter;
     if !(d_min.is_finite() && d_min > 0.0 && d_max.is_finite() && d_max >= d_min) {
         return Err(err("chondrules.diameter", format!("value [{d_min}, {d_max}] must be two positive diameters (m) with d_min ≤ d_max")));

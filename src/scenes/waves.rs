@@ -42,7 +42,8 @@ impl Mesoscale {
 /// `scenes/planar_impact.rs`).
 pub fn wave_speeds(table: &crate::eos::table::TableEos, phi_b: f64, m: &PorositySpec, v: f64, thermal_strain: bool) -> Result<(f64, f64), String> {
     use crate::eos::EquationOfState;
-    let model = crate::porosity::EpsAlpha::try_from(crate::porosity::EpsAlphaSpec { porosity: phi_b, eps_e: m.eps_e, kappa: m.kappa, alpha_x: m.alpha_x, chi: m.chi })?;
+    let model =
+        crate::porosity::EpsAlpha::try_from(crate::porosity::EpsAlphaSpec { porosity: phi_b, eps_e: m.eps_e, kappa: m.kappa, alpha_x: m.alpha_x, chi: m.chi })?;
     let eos = crate::eos::Eos::Table(table.clone());
     let h = crate::analysis::hugoniot::Hugoniot::new(eos.clone(), Some(model))?;
     let h = if thermal_strain { h.with_thermal_strain() } else { h };

@@ -201,7 +201,14 @@ fn initial_distension(scene: &Scene) -> Vec<f64> {
 
 /// The ε–α model of a material spec.
 pub fn porosity_model(spec: &crate::config::PorositySpec) -> crate::porosity::EpsAlpha {
-    crate::porosity::EpsAlpha::try_from(crate::porosity::EpsAlphaSpec { porosity: spec.porosity, eps_e: spec.eps_e, kappa: spec.kappa, alpha_x: spec.alpha_x, chi: spec.chi }).expect("validated")
+    crate::porosity::EpsAlpha::try_from(crate::porosity::EpsAlphaSpec {
+        porosity: spec.porosity,
+        eps_e: spec.eps_e,
+        kappa: spec.kappa,
+        alpha_x: spec.alpha_x,
+        chi: spec.chi,
+    })
+    .expect("validated")
 }
 
 /// Sub-sampled sums of the points of a rectangle: per material (count, Σρ, Σρe),

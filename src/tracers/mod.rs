@@ -236,7 +236,8 @@ impl Tracers {
         if self.is_empty() {
             return 0.0;
         }
-        let out = (0..self.len()).filter(|&n| cell_of(g, self.x[n], self.y[n]).is_none_or(|k| mats.volume_fraction(self.material[n] as usize)[k] <= F_EPS)).count();
+        let out =
+            (0..self.len()).filter(|&n| cell_of(g, self.x[n], self.y[n]).is_none_or(|k| mats.volume_fraction(self.material[n] as usize)[k] <= F_EPS)).count();
         out as f64 / self.len() as f64
     }
 }
@@ -251,7 +252,9 @@ pub fn cell_of(g: &Grid, x: f64, y: f64) -> Option<usize> {
 const CHUNK: usize = 1024;
 
 fn dominant_material(mats: &MaterialState, k: usize) -> Option<usize> {
-    (0..mats.count()).filter(|&m| mats.volume_fraction(m)[k] > F_EPS).max_by(|&a, &b| mats.volume_fraction(a)[k].total_cmp(&mats.volume_fraction(b)[k]).then(b.cmp(&a)))
+    (0..mats.count())
+        .filter(|&m| mats.volume_fraction(m)[k] > F_EPS)
+        .max_by(|&a, &b| mats.volume_fraction(a)[k].total_cmp(&mats.volume_fraction(b)[k]).then(b.cmp(&a)))
 }
 
 /// (P, T, porosity) of material `m` in cell `k` (porosity 0 if non-porous).

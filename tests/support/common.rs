@@ -58,7 +58,13 @@ pub fn state_bits(s: &Solver) -> Vec<u64> {
     let st = &s.state;
     let mut fields: Vec<&[f64]> = vec![&st.density0, &st.energy0, &st.xvel0, &st.yvel0];
     if let Some(m) = &s.materials {
-        for f in [MaterialState::volume_fraction, MaterialState::density, MaterialState::specific_energy, MaterialState::distension_field, MaterialState::volumetric_strain] {
+        for f in [
+            MaterialState::volume_fraction,
+            MaterialState::density,
+            MaterialState::specific_energy,
+            MaterialState::distension_field,
+            MaterialState::volumetric_strain,
+        ] {
             fields.extend((0..m.count()).map(|n| f(m, n)));
         }
     }
