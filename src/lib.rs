@@ -18,6 +18,7 @@ pub mod hydro;
 pub mod output;
 pub mod plot;
 pub mod porosity;
+pub mod roots;
 pub mod run;
 pub mod scenes;
 pub mod setup;

@@ -101,11 +101,7 @@ fn uniform_segment_matches_the_cosine_series() {
             .sum()
     };
     let target = (0.01 * mean).powi(2);
-    let (mut lo, mut hi) = (0.0, 100.0);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if variance(mid) > target { lo = mid } else { hi = mid }
-    }
+    let (lo, hi) = mesoshock::roots::bisect(0.0, 100.0, 200, mesoshock::roots::never, |t| variance(t) > target);
     let exact = 0.5 * (lo + hi);
     let case = Case { a_mf: a, t_chondrule: tc, t_matrix: tm, phi_matrix: 0.0, length: l, kappa0: kappa };
     let r = equilibrate(&case, &Settings::default()).unwrap();

@@ -199,15 +199,7 @@ fn porous_hugoniot_is_much_hotter_than_the_solid_one_at_equal_pressure() {
         for up in [500.0, 1000.0, 2000.0] {
             let p = h.at_up(up).unwrap();
             // the solid point at the same pressure (bisection in u_p)
-            let (mut lo, mut hi) = (1.0, 10_000.0);
-            for _ in 0..100 {
-                let mid = 0.5 * (lo + hi);
-                if solid.at_up(mid).unwrap().pressure < p.pressure {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
+            let (lo, hi) = mesoshock::roots::bisect(1.0, 10_000.0, 100, mesoshock::roots::never, |up| solid.at_up(up).unwrap().pressure < p.pressure);
             let s = solid.at_up(0.5 * (lo + hi)).unwrap();
             assert!((s.pressure - p.pressure).abs() < 1e-6 * p.pressure);
             let t0 = h.initial().temperature;

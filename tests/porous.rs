@@ -311,11 +311,7 @@ fn precursor_run(u: f64, level: impl Fn(f64) -> f64) -> (f64, f64, Vec<f64>, f64
     let c_l = ((bulk + 4.0 * shear / 3.0) / rho).sqrt();
     // HEL: bisection on the uniaxial elastic strain ε where √J2 = (2/√3) G ε meets Y(K ε)
     let excess = |eps: f64| 2.0 / 3f64.sqrt() * shear * eps - yield_strength(bulk * eps, 0.0, 300.0, &params);
-    let (mut lo, mut hi) = (0.0, 0.2);
-    for _ in 0..100 {
-        let mid = 0.5 * (lo + hi);
-        if excess(mid) > 0.0 { hi = mid } else { lo = mid }
-    }
+    let (lo, _) = mesoshock::roots::bisect(0.0, 0.2, 100, mesoshock::roots::never, |eps| !(excess(eps) > 0.0));
     let sigma_hel = (bulk + 4.0 * shear / 3.0) * lo;
     let at = level(sigma_hel);
     let front = |sig: &[f64]| (0..sig.len()).rev().find(|&i| sig[i] > at).map(|i| g.xc(i as isize) + 0.5 * g.dx).unwrap();

@@ -172,11 +172,7 @@ fn bisection_p_star(l: GasState, r: GasState) -> f64 {
         }
     };
     let h = |p: f64| f(p, &l) + f(p, &r) + r.u - l.u;
-    let (mut lo, mut hi) = (0.0_f64, 1.0e6_f64);
-    for _ in 0..400 {
-        let mid = 0.5 * (lo + hi);
-        if h(mid) < 0.0 { lo = mid } else { hi = mid }
-    }
+    let (lo, hi) = mesoshock::roots::bisect(0.0, 1.0e6, 400, mesoshock::roots::never, |p| h(p) < 0.0);
     0.5 * (lo + hi)
 }
 

@@ -384,12 +384,9 @@ fn hel_pressure_dependent_strength() {
     let t = 300.0;
     let g = shear_modulus(k, p.poisson);
     let f = |pr: f64| 2.0 / 3f64.sqrt() * g / k * pr - yield_strength(pr, 0.0, t, &p);
-    let (mut lo, mut hi) = (0.0, 1e11);
+    let (lo, hi) = (0.0, 1e11);
     assert!(f(lo) < 0.0 && f(hi) > 0.0);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if f(mid) > 0.0 { hi = mid } else { lo = mid }
-    }
+    let (lo, hi) = mesoshock::roots::bisect(lo, hi, 200, mesoshock::roots::never, |pr| !(f(pr) > 0.0));
     let p_star = 0.5 * (lo + hi);
     let y_star = yield_strength(p_star, 0.0, t, &p);
     let hel = 3f64.sqrt() * (1.0 - p.poisson) / (1.0 - 2.0 * p.poisson) * y_star;

@@ -300,21 +300,10 @@ impl Hugoniot {
             }
             lo = Some(x);
         }
-        let Some(mut hi) = hi else {
+        let Some(hi) = hi else {
             return Err(self.beyond(up, saw_hot));
         };
-        let mut lo = lo.unwrap_or(0.0);
-        loop {
-            let mid = 0.5 * (lo + hi);
-            if mid <= lo || mid >= hi {
-                break;
-            }
-            if Self::positive(&self.trial(up, mid)) {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
+        let (lo, hi) = crate::roots::bisect(lo.unwrap_or(0.0), hi, usize::MAX, crate::roots::unseparated, |x| !Self::positive(&self.trial(up, x)));
         // the end with the smaller residual
         let best =
             [lo, hi].into_iter().filter(|&x| x > 0.0).filter_map(|x| self.trial(up, x).ok().map(|t| (x, t))).min_by(|a, b| a.1.f.abs().total_cmp(&b.1.f.abs()));
@@ -392,7 +381,7 @@ impl Hugoniot {
             let fl = flyer.at_up(v - u)?;
             Ok((t.pressure - fl.pressure, t, fl))
         };
-        let (mut lo, mut hi) = (v * 1e-9, v * (1.0 - 1e-9));
+        let (lo, hi) = (v * 1e-9, v * (1.0 - 1e-9));
         let (f_lo, _, _) = f(lo)?;
         let (f_hi, _, _) = f(hi)?;
         if !(f_lo < 0.0 && f_hi > 0.0) {
@@ -401,17 +390,8 @@ impl Hugoniot {
                  {f_lo:e} Pa at u -> 0, {f_hi:e} Pa at u -> v)"
             ));
         }
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if mid <= lo || mid >= hi || hi - lo <= 1e-14 * v {
-                break;
-            }
-            if f(mid)?.0 < 0.0 {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
+        let converged = |lo: f64, hi: f64| crate::roots::unseparated(lo, hi) || hi - lo <= 1e-14 * v;
+        let (lo, hi) = crate::roots::try_bisect(lo, hi, 200, converged, |u| Ok::<_, String>(f(u)?.0 < 0.0))?;
         let (a, b) = (f(lo)?, f(hi)?);
         let (_, target, fl) = if a.0.abs() <= b.0.abs() { a } else { b };
         Ok(Impact { velocity: v, target, flyer: fl })

@@ -137,17 +137,8 @@ impl EquationOfState for Tillotson {
         while self.pressure(rho, hi) < p_target && hi < 1e3 * self.params.e0 {
             hi *= 2.0;
         }
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if self.pressure(rho, mid) < p_target {
-                lo = mid
-            } else {
-                hi = mid
-            }
-            if hi - lo <= 1e-13 * hi.abs().max(1.0) {
-                break;
-            }
-        }
+        let converged = |lo: f64, hi: f64| hi - lo <= 1e-13 * hi.abs().max(1.0);
+        let (lo, hi) = crate::roots::bisect(lo, hi, 200, converged, |e| self.pressure(rho, e) < p_target);
         0.5 * (lo + hi)
     }
     fn reference_density(&self) -> f64 {

@@ -794,9 +794,5 @@ fn relax_to_pressure(eos: &Eos, ea: Option<&EpsAlpha>, alpha: f64, rho: f64, e: 
         }
         lo = hi;
     }
-    for _ in 0..60 {
-        let mid = 0.5 * (lo + hi);
-        if p(mid) < pmin { lo = mid } else { hi = mid }
-    }
-    hi
+    crate::roots::bisect(lo, hi, 60, crate::roots::never, |r| p(r) < pmin).1
 }

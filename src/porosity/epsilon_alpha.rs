@@ -431,18 +431,8 @@ impl EpsAlpha {
             }
             prev = x;
         }
-        let (mut lo, mut hi) = bracket?; // h(lo) ≤ 0 < h(hi)
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if mid <= lo || mid >= hi {
-                break;
-            }
-            if h(mid) <= 0.0 {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
+        let (lo, hi) = bracket?; // h(lo) ≤ 0 < h(hi)
+        let (_, hi) = crate::roots::bisect(lo, hi, 200, crate::roots::unseparated, |x| h(x) <= 0.0);
         Some((hi, path(hi)))
     }
 

@@ -10,12 +10,9 @@ pub const T_INITIAL: f64 = 300.0;
 pub fn initial_solid(t: &crate::eos::table::TableEos) -> (f64, f64) {
     let (_, rho_ref, p_ref) = t.reference();
     let f = |rho: f64| t.state_rt(rho, T_INITIAL).0 - p_ref;
-    let (mut lo, mut hi) = (0.9 * rho_ref, 1.1 * rho_ref);
+    let (lo, hi) = (0.9 * rho_ref, 1.1 * rho_ref);
     let rho = if f(lo) < 0.0 && f(hi) > 0.0 {
-        for _ in 0..100 {
-            let mid = 0.5 * (lo + hi);
-            if f(mid) < 0.0 { lo = mid } else { hi = mid }
-        }
+        let (lo, hi) = crate::roots::bisect(lo, hi, 100, crate::roots::never, |rho| f(rho) < 0.0);
         0.5 * (lo + hi)
     } else {
         rho_ref

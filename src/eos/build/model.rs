@@ -559,21 +559,11 @@ impl SolidModel {
             let s = self.state(rho, t);
             s.e - self.e_ref - 0.5 * (s.p + p.p0) * (v0 - v)
         };
-        let (mut lo, mut hi) = (1e-3f64.ln(), 1e9f64.ln());
+        let (lo, hi) = (1e-3f64.ln(), 1e9f64.ln());
         if !(f(lo.exp()) < 0.0 && f(hi.exp()) > 0.0) {
             return None;
         }
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if f(mid.exp()) > 0.0 {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-            if hi - lo < 1e-15 {
-                break;
-            }
-        }
+        let (lo, hi) = crate::roots::bisect(lo, hi, 200, |lo, hi| hi - lo < 1e-15, |ln_t| !(f(ln_t.exp()) > 0.0));
         let t = (0.5 * (lo + hi)).exp();
         let s = self.state(rho, t);
         let dp = s.p - p.p0;
@@ -690,11 +680,7 @@ mod tests {
                 assert!((dpdr - s.dp_drho).abs() < 1e-5 * s.dp_drho.abs().max(1e6), "dP/drho at {rho} {t}");
                 // isentrope: T(ρ ± h) such that S = S(ρ, T)
                 let t_at = |r: f64| {
-                    let (mut lo, mut hi) = (t * 0.5, t * 2.0);
-                    for _ in 0..200 {
-                        let mid = 0.5 * (lo + hi);
-                        if m.state(r, mid).s > s.s { hi = mid } else { lo = mid }
-                    }
+                    let (lo, hi) = crate::roots::bisect(t * 0.5, t * 2.0, 200, crate::roots::never, |tt| !(m.state(r, tt).s > s.s));
                     0.5 * (lo + hi)
                 };
                 let hs = rho * 1e-5;

@@ -91,15 +91,8 @@ impl TableEos {
         for &r in d.rho.iter().filter(|&&r| r > rho0) {
             match ph(r) {
                 Some(p) if p >= p_max => {
-                    let mut hi = r;
-                    for _ in 0..60 {
-                        let mid = 0.5 * (lo + hi);
-                        match ph(mid) {
-                            Some(p) if p < p_max => lo = mid,
-                            _ => hi = mid,
-                        }
-                    }
-                    rho_max = Some(hi);
+                    let below = |mid: f64| matches!(ph(mid), Some(p) if p < p_max);
+                    rho_max = Some(crate::roots::bisect(lo, r, 60, crate::roots::never, below).1);
                     break;
                 }
                 Some(_) => lo = r,
