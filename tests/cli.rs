@@ -1,15 +1,15 @@
 //! The binary as a user meets it: bad input gives one clear line and exit code 2,
 //! a run writes an HDF5 file another reader can read, a killed run keeps its output.
 
+#[path = "support/common.rs"]
+mod common;
+
+use common::{bin, read_f64, repo, root_attribute};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_mesoshock"))
-}
-
 fn sod() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("configs/verification/sod_x.toml")
+    repo("configs/verification/sod_x.toml")
 }
 
 fn write_scene(dir: &Path, name: &str, text: &str) -> PathBuf {
@@ -83,25 +83,19 @@ fn run_writes_a_file_a_second_reader_reads() {
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(dir.path().join("sod.xmf").exists());
     let f = hdf5_reader::Hdf5File::open(&out_path).unwrap();
-    let root = f.root_group().unwrap();
-    assert_eq!(root.attribute("complete").unwrap().read_scalar::<i64>().unwrap(), 1);
-    let cycles = root.attribute("cycles").unwrap().read_scalar::<i64>().unwrap();
+    assert_eq!(root_attribute::<i64>(&f, "complete"), 1);
+    let cycles = root_attribute::<i64>(&f, "cycles");
     assert!(cycles > 100);
-    assert!(root.attribute("cell_updates_per_second").unwrap().read_scalar::<f64>().unwrap() > 0.0);
+    assert!(root_attribute::<f64>(&f, "cell_updates_per_second") > 0.0);
     // Three snapshots: 0, 0.125, 0.25; the last holds the shocked tube.
     let last = f.group("/fields/000002").unwrap();
     assert_eq!(last.attribute("time").unwrap().read_scalar::<f64>().unwrap(), 0.25);
-    let ds = f.dataset("/fields/000002/density").unwrap();
-    assert_eq!(ds.shape(), [4, 400]);
-    let mut rho = vec![0.0f64; 1600];
-    ds.read_into(&mut rho).unwrap();
+    assert_eq!(f.dataset("/fields/000002/density").unwrap().shape(), [4, 400]);
+    let rho = read_f64(&f, "/fields/000002/density");
     assert!((rho[0] - 1.0).abs() < 1e-12 && (rho[399] - 0.125).abs() < 1e-12);
     assert!(rho.iter().any(|&r| (r - 0.4263).abs() < 2e-3), "plateau of the exact solution present");
-    let m = f.dataset("/diagnostics/mass").unwrap();
-    let n = m.shape()[0] as usize;
-    let mut mass = vec![0.0f64; n];
-    m.read_into(&mut mass).unwrap();
-    assert_eq!(n as i64, cycles + 1);
+    let mass = read_f64(&f, "/diagnostics/mass");
+    assert_eq!(mass.len() as i64, cycles + 1);
     assert!(mass.iter().all(|x| ((x - mass[0]) / mass[0]).abs() < 1e-12));
 }
 
@@ -128,8 +122,7 @@ fn terminated_run_keeps_a_readable_incomplete_file() {
     assert_eq!(status.code(), Some(143), "exit status {status:?}");
     assert!(!out_path.exists() && partial.exists());
     let f = hdf5_reader::Hdf5File::open(&partial).unwrap();
-    let root = f.root_group().unwrap();
-    assert_eq!(root.attribute("complete").unwrap().read_scalar::<i64>().unwrap(), 0);
+    assert_eq!(root_attribute::<i64>(&f, "complete"), 0);
     assert!(f.dataset("/fields/000000/density").is_ok());
 }
 
@@ -142,7 +135,7 @@ fn shipped_tables_are_reproducible() {
         let out = dir.path().join(format!("{name}.mstab"));
         let o = bin().args(["eos", "build", name, "-o"]).arg(&out).output().unwrap();
         assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
-        let shipped = std::fs::read_to_string(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tables").join(format!("{name}.mstab"))).unwrap();
+        let shipped = std::fs::read_to_string(repo("tables").join(format!("{name}.mstab"))).unwrap();
         let fresh = std::fs::read_to_string(&out).unwrap();
         let body = |t: &str| t.lines().filter(|l| !l.starts_with("# made by:")).map(String::from).collect::<Vec<_>>();
         assert!(body(&shipped) == body(&fresh), "tables/{name}.mstab differs from a fresh `mesoshock eos build {name}`");

@@ -8,19 +8,27 @@
 //! matrix with ε–α compaction, strength and damage in both, tension failure, and
 //! material-flux tracers with histories and peaks.
 
-use hdf5_reader::Hdf5File;
+#[path = "support/common.rs"]
+mod common;
+
+use common::dataset_bits as datasets;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 const SETS: [&str; 6] = ["resolution.cppr=2.5", "sample.width=2e-3", "time.end=1.2e-6", "output.png=[]", "output.interval=3e-7", "tracers.sample_every=7"];
 
-fn mesoshock(dir: &Path, extra: &[&str]) -> Output {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_mesoshock"));
-    c.current_dir(dir).arg("run").arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/reference.toml")).arg("--quiet");
+/// `mesoshock run` of the test scene in `dir`, ready for more arguments.
+fn run_command(dir: &Path) -> Command {
+    let mut c = common::bin();
+    c.current_dir(dir).arg("run").arg(common::repo("configs/reference.toml")).arg("--quiet");
     for s in SETS {
         c.args(["--set", s]);
     }
-    c.args(extra).output().unwrap()
+    c
+}
+
+fn mesoshock(dir: &Path, extra: &[&str]) -> Output {
+    run_command(dir).args(extra).output().unwrap()
 }
 
 fn ok(o: &Output) {
@@ -31,39 +39,6 @@ fn refused(o: &Output, words: &str) {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(err.contains(words), "expected `{words}` in: {err}");
-}
-
-/// Every dataset of a run file by path, as raw 64-bit patterns (f64 by `to_bits`).
-fn datasets(path: &Path) -> Vec<(String, Vec<u64>)> {
-    let f = Hdf5File::open(path).unwrap();
-    let mut out = Vec::new();
-    let mut stack = vec![String::new()];
-    while let Some(g) = stack.pop() {
-        let group = if g.is_empty() { f.root_group().unwrap() } else { f.group(&g).unwrap() };
-        let (groups, sets) = group.member_names().unwrap();
-        stack.extend(groups.iter().map(|n| format!("{g}/{n}")));
-        for n in sets {
-            let p = format!("{g}/{n}");
-            let ds = f.dataset(&p).unwrap();
-            let len = ds.shape().iter().product::<u64>() as usize;
-            let mut v = vec![0.0f64; len];
-            let bits = match ds.read_into(&mut v) {
-                Ok(()) => v.iter().map(|x| x.to_bits()).collect(),
-                Err(_) => {
-                    let mut u = vec![0u64; len];
-                    if ds.read_into(&mut u).is_err() {
-                        let mut i = vec![0i64; len];
-                        ds.read_into(&mut i).unwrap();
-                        u = i.iter().map(|&x| x as u64).collect();
-                    }
-                    u
-                }
-            };
-            out.push((p, bits));
-        }
-    }
-    out.sort();
-    out
 }
 
 fn assert_same_bits(a: &Path, b: &Path) {
@@ -122,12 +97,7 @@ fn checkpoint_on_sigterm_restarts_to_identical_bits() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path();
     let full = reference_run(d);
-    let mut c = Command::new(env!("CARGO_BIN_EXE_mesoshock"));
-    c.current_dir(d).arg("run").arg(Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/reference.toml")).arg("--quiet");
-    for s in SETS {
-        c.args(["--set", s]);
-    }
-    let child = c.args(["-o", "sig.h5", "--checkpoint-every", "100000"]).stderr(std::process::Stdio::piped()).spawn().unwrap();
+    let child = run_command(d).args(["-o", "sig.h5", "--checkpoint-every", "100000"]).stderr(std::process::Stdio::piped()).spawn().unwrap();
     let partial = d.join("sig.h5.partial");
     let t0 = std::time::Instant::now();
     while !partial.exists() && t0.elapsed().as_secs() < 60 {

@@ -44,6 +44,11 @@ pub fn mesoshock_in(dir: &Path, args: &[&str]) -> Output {
     bin().current_dir(dir).args(args).output().unwrap()
 }
 
+/// A scalar attribute of a run file's root group.
+pub fn root_attribute<T: hdf5_reader::H5Type>(file: &hdf5_reader::Hdf5File, name: &str) -> T {
+    file.root_group().unwrap().attribute(name).unwrap().read_scalar::<T>().unwrap()
+}
+
 /// Every f64 element of a run file's dataset, flattened.
 pub fn read_f64(file: &hdf5_reader::Hdf5File, path: &str) -> Vec<f64> {
     let ds = file.dataset(path).unwrap();
@@ -51,6 +56,39 @@ pub fn read_f64(file: &hdf5_reader::Hdf5File, path: &str) -> Vec<f64> {
     let mut v = vec![0.0f64; n];
     ds.read_into(&mut v).unwrap();
     v
+}
+
+/// Every dataset of a run file by path, as raw 64-bit patterns (f64 by `to_bits`).
+pub fn dataset_bits(path: &Path) -> Vec<(String, Vec<u64>)> {
+    let f = hdf5_reader::Hdf5File::open(path).unwrap();
+    let mut out = Vec::new();
+    let mut stack = vec![String::new()];
+    while let Some(g) = stack.pop() {
+        let group = if g.is_empty() { f.root_group().unwrap() } else { f.group(&g).unwrap() };
+        let (groups, sets) = group.member_names().unwrap();
+        stack.extend(groups.iter().map(|n| format!("{g}/{n}")));
+        for n in sets {
+            let p = format!("{g}/{n}");
+            let ds = f.dataset(&p).unwrap();
+            let len = ds.shape().iter().product::<u64>() as usize;
+            let mut v = vec![0.0f64; len];
+            let bits = match ds.read_into(&mut v) {
+                Ok(()) => v.iter().map(|x| x.to_bits()).collect(),
+                Err(_) => {
+                    let mut u = vec![0u64; len];
+                    if ds.read_into(&mut u).is_err() {
+                        let mut i = vec![0i64; len];
+                        ds.read_into(&mut i).unwrap();
+                        u = i.iter().map(|&x| x as u64).collect();
+                    }
+                    u
+                }
+            };
+            out.push((p, bits));
+        }
+    }
+    out.sort();
+    out
 }
 
 /// Every level-0 field of a solver's state, cell and per material, as raw bits.
