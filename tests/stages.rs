@@ -62,6 +62,21 @@ fn the_cycle_runs_its_stage_list_and_nothing_else() {
         v.extend(tail);
         v
     };
+    // The Lagrangian part of a cycle with strength, porosity and void insertion.
+    let strong_porous = vec![
+        "eos",
+        "void_insertion",
+        "viscosity",
+        "longitudinal_speed",
+        "timestep",
+        "strength",
+        "pdv_predict",
+        "accelerate",
+        "void_nodes",
+        "flux_calc",
+        "pdv_correct",
+        "compaction",
+    ];
     let cases: Vec<(&str, Solver, Vec<&'static str>)> = vec![
         (
             "one gas",
@@ -82,28 +97,7 @@ fn the_cycle_runs_its_stage_list_and_nothing_else() {
             ]
             .concat(),
         ),
-        (
-            "strength, porosity, tracers",
-            shipped("configs/bench/planar_porous.toml", &[]),
-            [
-                vec![
-                    "eos",
-                    "void_insertion",
-                    "viscosity",
-                    "longitudinal_speed",
-                    "timestep",
-                    "strength",
-                    "pdv_predict",
-                    "accelerate",
-                    "void_nodes",
-                    "flux_calc",
-                    "pdv_correct",
-                    "compaction",
-                ],
-                remap("materials", &["tracers"]),
-            ]
-            .concat(),
-        ),
+        ("strength, porosity, tracers", shipped("configs/bench/planar_porous.toml", &[]), [strong_porous.clone(), remap("materials", &["tracers"])].concat()),
         (
             "q with the longitudinal speed",
             shipped("configs/bench/planar_porous.toml", &["numerics.viscosity_sound_speed=\"longitudinal\""]),
@@ -129,24 +123,7 @@ fn the_cycle_runs_its_stage_list_and_nothing_else() {
         (
             "mesoscale reference: void, two materials, strength, porosity, tracers",
             reference_small(),
-            [
-                vec![
-                    "eos",
-                    "void_insertion",
-                    "viscosity",
-                    "longitudinal_speed",
-                    "timestep",
-                    "strength",
-                    "pdv_predict",
-                    "accelerate",
-                    "void_nodes",
-                    "flux_calc",
-                    "pdv_correct",
-                    "compaction",
-                ],
-                remap("materials", &["tracers"]),
-            ]
-            .concat(),
+            [strong_porous.clone(), remap("materials", &["tracers"])].concat(),
         ),
     ];
     for (what, solver, want) in cases {
