@@ -77,6 +77,10 @@ fn the_cycle_runs_its_stage_list_and_nothing_else() {
         "pdv_correct",
         "compaction",
     ];
+    // With q on the longitudinal speed, that speed is needed before q.
+    let mut q_on_longitudinal_speed = strong_porous.clone();
+    q_on_longitudinal_speed.swap(2, 3);
+    assert_eq!(&q_on_longitudinal_speed[2..4], ["longitudinal_speed", "viscosity"]);
     let cases: Vec<(&str, Solver, Vec<&'static str>)> = vec![
         (
             "one gas",
@@ -101,24 +105,7 @@ fn the_cycle_runs_its_stage_list_and_nothing_else() {
         (
             "q with the longitudinal speed",
             shipped("configs/bench/planar_porous.toml", &["numerics.viscosity_sound_speed=\"longitudinal\""]),
-            [
-                vec![
-                    "eos",
-                    "void_insertion",
-                    "longitudinal_speed",
-                    "viscosity",
-                    "timestep",
-                    "strength",
-                    "pdv_predict",
-                    "accelerate",
-                    "void_nodes",
-                    "flux_calc",
-                    "pdv_correct",
-                    "compaction",
-                ],
-                remap("materials", &["tracers"]),
-            ]
-            .concat(),
+            [q_on_longitudinal_speed, remap("materials", &["tracers"])].concat(),
         ),
         (
             "mesoscale reference: void, two materials, strength, porosity, tracers",
