@@ -30,7 +30,7 @@ pub const F_EPS: f64 = 1e-12;
 /// How mixed cells share a step among their materials (scene keys
 /// `numerics.interface`, `numerics.mixed_cell_closure`, `numerics.mixed_cell_work`).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-pub struct MixedCellClosure {
+pub struct MixedCellModel {
     /// Youngs PLIC (true) or donor-cell fractions (false) for mixed donors.
     pub plic: bool,
     /// Pressure-relaxation iterations after the equal-strain step (0 = off).
@@ -40,7 +40,7 @@ pub struct MixedCellClosure {
     pub cell_work: bool,
 }
 
-impl Default for MixedCellClosure {
+impl Default for MixedCellModel {
     fn default() -> Self {
         Self { plic: true, relax_iterations: 0, cell_work: false }
     }
@@ -115,7 +115,7 @@ pub struct MaterialState {
     pub(super) epsv1: Vec<Vec<f64>>,
     /// Tension events (void insertions) so far.
     pub(super) void_insertions: u64,
-    pub(super) closure: MixedCellClosure,
+    pub(super) closure: MixedCellModel,
     pub(super) porosity: PorosityModels,
     /// Cell deviatoric stress, damage and plastic strain, when a material has strength.
     pub(super) stress: Option<super::strength_stage::StressState>,
@@ -132,7 +132,7 @@ pub struct LevelMut<'a> {
 
 impl MaterialState {
     /// Zeroed per-material arrays on `g`.
-    pub fn new(g: &Grid, names: Vec<String>, eos: Vec<Eos>, min_pressure: Vec<Option<f64>>, closure: MixedCellClosure) -> Self {
+    pub fn new(g: &Grid, names: Vec<String>, eos: Vec<Eos>, min_pressure: Vec<Option<f64>>, closure: MixedCellModel) -> Self {
         let m = names.len();
         let z = || (0..m).map(|_| vec![0.0; g.len()]).collect::<Vec<_>>();
         Self {
@@ -258,7 +258,7 @@ impl MaterialState {
     }
 
     /// How mixed cells share a step.
-    pub fn closure(&self) -> MixedCellClosure {
+    pub fn closure(&self) -> MixedCellModel {
         self.closure
     }
 
@@ -414,7 +414,7 @@ impl MaterialState {
     /// `work` (J/m per cell, e.g. of anti-hourglass forces) is shared as the same
     /// specific heat by the cell's materials (`rho_cell`: the mean density).
     /// `p_cell` is the cells' partial pressure of the same level as `p_m`: with
-    /// [`MixedCellClosure::cell_work`] every material of a void-free cell works against it.
+    /// [`MixedCellModel::cell_work`] every material of a void-free cell works against it.
     #[allow(clippy::too_many_arguments)]
     pub fn mixed_pdv(&mut self, g: &Grid, dv: &[f64], q: &[f64], work: Option<&[f64]>, rho_cell: &[f64], p_cell: &[f64]) {
         let vol = g.cell_volume();

@@ -255,7 +255,7 @@ pub fn initial_state(scene: &Scene, g: &Grid, eos: &[Eos]) -> (State, Option<Mat
     let mut mats = multi.then(|| {
         let names = scene.materials.iter().map(|m| m.name.clone()).collect();
         let pmin = scene.materials.iter().map(|m| m.min_pressure).collect();
-        let closure = crate::hydro::materials::MixedCellClosure {
+        let closure = crate::hydro::materials::MixedCellModel {
             plic: scene.numerics.interface == Interface::Plic,
             relax_iterations: match scene.numerics.mixed_cell_closure {
                 MixedCellClosure::EqualStrain => 0,
