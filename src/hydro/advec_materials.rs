@@ -245,7 +245,7 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
     let post = &ws.post_vol;
     let (ir, jr2) = spans(dir, (0, na - 1), (0, nc - 1));
     for m in 0..nm {
-        let porous = mats.porosity.models[m].is_some();
+        let porous = mats.is_porous(m);
         if porous {
             // W of every cell the update reads (its own and the donors one cell
             // along), once: three `exp` per cell otherwise.

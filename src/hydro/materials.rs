@@ -257,11 +257,6 @@ impl MaterialState {
         self.stress = Some(stress);
     }
 
-    /// How mixed cells share a step.
-    pub fn closure(&self) -> MixedCellModel {
-        self.closure
-    }
-
     /// Tension failures (void insertions) so far.
     pub fn void_insertions(&self) -> u64 {
         self.void_insertions
