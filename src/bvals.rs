@@ -152,7 +152,7 @@ mod tests {
     use super::*;
 
     fn grid() -> Grid {
-        Grid { nx: 5, ny: 4, dx: 1.0, dy: 1.0, x0: 0.0, y0: 0.0 }
+        Grid { nx: 5, ny: 4, dx: 1.0, dy: 1.0, x0: 0.0, y0: 0.0, window: None }
     }
 
     #[test]

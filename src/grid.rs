@@ -28,6 +28,30 @@ pub struct Grid {
     pub x0: f64,
     /// y of the bottom domain edge (m).
     pub y0: f64,
+    /// The cells a cycle updates, when it skips quiescent ones (set by the solver
+    /// for the length of one cycle; None: all of them). Not part of the geometry.
+    #[serde(skip)]
+    pub window: Option<Window>,
+}
+
+/// The part of the grid one cycle updates (`numerics.skip_quiescent`, docs/physics.md
+/// §1.9): every loop of the cycle runs over `cells` instead of the interior, its halo
+/// ranges shifted with it; only `exact`, `cells` less a ring as deep as the cycle's
+/// stencils reach, is guaranteed to hold what an update of the whole grid would.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Window {
+    /// Inclusive cell ranges along x and y that the loops cover.
+    pub cells: ((isize, isize), (isize, isize)),
+    /// Inclusive cell ranges along x and y whose results are exact.
+    pub exact: ((isize, isize), (isize, isize)),
+}
+
+impl Window {
+    /// Whether the window holds no cell (nothing in the grid moves).
+    pub fn is_empty(&self) -> bool {
+        let ((i0, i1), (j0, j1)) = self.cells;
+        i1 < i0 || j1 < j0
+    }
 }
 
 impl Grid {
@@ -110,6 +134,21 @@ impl Grid {
         }
         out
     }
+    /// A loop range given for the whole grid, `ir × jr` (spans relative to the
+    /// interior, e.g. `(-1, nx)`), moved to the cycle's window if there is one: the
+    /// same offsets from the window's edges as from the domain's.
+    #[inline]
+    pub fn clip(&self, ir: (isize, isize), jr: (isize, isize)) -> ((isize, isize), (isize, isize)) {
+        match self.window {
+            None => (ir, jr),
+            Some(w) if w.is_empty() => ((0, -1), (0, -1)),
+            Some(w) => {
+                let ((i0, i1), (j0, j1)) = w.cells;
+                let (nx, ny) = (self.nx as isize, self.ny as isize);
+                ((ir.0 + i0, ir.1 - (nx - 1) + i1), (jr.0 + j0, jr.1 - (ny - 1) + j1))
+            }
+        }
+    }
     /// Padded row index (as used by `par_chunks_mut(stride).enumerate()`) to grid row.
     #[inline(always)]
     pub fn row_of(padded_row: usize) -> isize {
@@ -123,7 +162,7 @@ mod tests {
 
     #[test]
     fn indices_are_row_major_with_ghosts() {
-        let g = Grid { nx: 4, ny: 3, dx: 1.0, dy: 2.0, x0: 0.0, y0: 0.0 };
+        let g = Grid { nx: 4, ny: 3, dx: 1.0, dy: 2.0, x0: 0.0, y0: 0.0, window: None };
         assert_eq!(g.c(0, 0), GHOST * g.stride() + GHOST);
         assert_eq!(g.c(1, 0) - g.c(0, 0), 1);
         assert_eq!(g.c(0, 1) - g.c(0, 0), g.stride());

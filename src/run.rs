@@ -543,6 +543,7 @@ pub fn run_checkpointed(scene: &Scene, scene_path: &Path, scene_text: &str, opts
         model_time: solver.state.time,
         wall_seconds: lp.progress.wall_seconds + wall.elapsed().as_secs_f64(),
         cell_updates_per_second: if compute_total > 0.0 { (g.cells() as f64 * cycles as f64) / compute_total } else { 0.0 },
+        skipped_share: solver.skipped_share(),
         mass_drift: rel(last.mass, initial.mass),
         energy_drift: rel(last.total_energy(), initial.total_energy()),
         momentum_drift: [(last.momentum_x - initial.momentum_x) / initial.mass, (last.momentum_y - initial.momentum_y) / initial.mass],

@@ -71,7 +71,7 @@ fn check_prints_the_derived_setup() {
     assert_eq!(out.status.code(), Some(0));
     let s = String::from_utf8_lossy(&out.stdout);
     assert!(s.contains("400 × 4 = 1600 cells"), "{s}");
-    assert!(s.contains("stages     eos → viscosity → timestep"), "{s}");
+    assert!(s.contains("stages     window → eos → viscosity → timestep"), "{s}");
     assert!(s.contains("initial stable Δt"), "{s}");
 }
 

@@ -203,7 +203,7 @@ fn a_homogeneous_cell_follows_the_eps_alpha_curve_loading_and_unloading() {
     use mesoshock::config::EosSpec;
     use mesoshock::grid::Grid;
     use mesoshock::hydro::materials::{MaterialState, MixedCellModel};
-    let g = Grid { nx: 1, ny: 1, dx: 1e-3, dy: 1e-3, x0: 0.0, y0: 0.0 };
+    let g = Grid { nx: 1, ny: 1, dx: 1e-3, dy: 1e-3, x0: 0.0, y0: 0.0, window: None };
     let eos = setup::eos(&EosSpec::Table { table: "dunite".into() }, std::path::Path::new("."));
     let (phi, eps_e, kappa, alpha_x) = (0.7, -1e-5, 0.98, 1.06);
     let alpha0 = 1.0 / (1.0 - phi);

@@ -114,9 +114,21 @@ fn the_cycle_runs_its_stage_list_and_nothing_else() {
         ),
     ];
     for (what, solver, want) in cases {
-        assert_eq!(names(&solver), want, "{what}");
+        // Skipping quiet cells (the default) opens the cycle with `window` and follows
+        // the level swap with `activity`.
+        let mut skipping = vec!["window"];
+        for stage in &want {
+            skipping.push(stage);
+            if *stage == "reset_field" {
+                skipping.push("activity");
+            }
+        }
+        assert_eq!(names(&solver), skipping, "{what}");
         entered_as_listed(solver, 3);
     }
+    let whole = shipped("configs/bench/planar_porous.toml", &["numerics.skip_quiescent=false"]);
+    assert_eq!(names(&whole), [strong_porous, remap("materials", &["tracers"])].concat(), "every cell updated");
+    entered_as_listed(whole, 3);
 }
 
 /// `mesoshock check` prints the list the cycle runs.

@@ -302,6 +302,12 @@ pub struct Numerics {
     /// precursor at the longitudinal speed carries at most the yield stress.
     #[serde(default)]
     pub viscosity_sound_speed: ViscositySoundSpeed,
+    /// Skip the cells where nothing can change this cycle (the target at rest ahead
+    /// of the shock, empty space): a cycle updates only a box around what moves or
+    /// changed, with results identical to the bit (docs/physics.md §1.9). `false`
+    /// updates every cell, for comparison.
+    #[serde(default = "yes")]
+    pub skip_quiescent: bool,
 }
 
 /// `numerics.viscosity_sound_speed` (see [`Numerics::viscosity_sound_speed`]).
@@ -350,6 +356,7 @@ impl Default for Numerics {
             mixed_cell_work: MixedCellWork::Material,
             compaction_thermal_strain: true,
             viscosity_sound_speed: ViscositySoundSpeed::Bulk,
+            skip_quiescent: true,
         }
     }
 }

@@ -8,7 +8,7 @@
 //! the second ends at V, the fixed cell. Mass fluxes are antisymmetric face values,
 //! so mass is conserved to round-off.
 
-use super::kernel::{Span, par_rows, superbee_slope};
+use super::kernel::{Span, commit, par_rows, superbee_slope};
 use super::{Direction, Workspace};
 use crate::grid::{GHOST, Grid};
 
@@ -119,8 +119,8 @@ pub fn advec_cell(g: &Grid, dir: Direction, first: bool, rho1: &mut Vec<f64>, e1
             e_new[c] = post_energy;
         }
     });
-    std::mem::swap(rho1, &mut ws.cell_a);
-    std::mem::swap(e1, &mut ws.cell_b);
+    commit(g, rho1, &mut ws.cell_a, ir, jr);
+    commit(g, e1, &mut ws.cell_b, ir, jr);
 }
 
 impl super::Solver {
@@ -150,7 +150,8 @@ impl super::Solver {
                 }
             }
         }
-        self.mass_outflow += super::diagnostics::boundary_mass_outflow(g, dir, &ws.mass_flux);
+        self.mass_outflow +=
+            super::diagnostics::boundary_mass_outflow(g, dir, &ws.mass_flux, self.activity.as_ref().and_then(|a| a.current()).map(|w| w.exact));
         bc.fill_cells(g, &mut s.density1);
         bc.fill_cells(g, &mut s.energy1);
     }

@@ -8,7 +8,7 @@
 
 use super::advec_cell::{extents, spans, sweep_volumes, upwind_cells};
 use super::interface::{HalfPlane, youngs_normal};
-use super::kernel::{MAX_PHASES, par_row_chunks, par_rows, pick, superbee_slope};
+use super::kernel::{MAX_PHASES, commit, par_row_chunks, par_rows, pick, superbee_slope};
 use super::materials::{BLOCK, F_EPS, MaterialState};
 use super::{Direction, Workspace};
 use crate::grid::{GHOST, Grid};
@@ -26,7 +26,7 @@ fn phase_fraction(vf: &[Vec<f64>], n: usize, k: usize) -> f64 {
 fn reconstruct(g: &Grid, mats: &mut MaterialState) {
     let s = g.stride();
     let gi = GHOST as isize;
-    let (ir, jr) = ((-gi + 1, g.nx as isize + gi - 2), (-gi + 1, g.ny as isize + gi - 2));
+    let (ir, jr) = g.clip((-gi + 1, g.nx as isize + gi - 2), (-gi + 1, g.ny as isize + gi - 2));
     let vf = &mats.vf1;
     let phases = vf.len() + 1;
     let aspect = g.dy / g.dx;
@@ -324,12 +324,12 @@ pub fn advec_materials(g: &Grid, dir: Direction, first: bool, mats: &mut Materia
                 ev_new[c] = if ev_new[c] < 0.0 { ev[c] } else { ev_new[c].ln() };
             }
         });
-        std::mem::swap(&mut mats.vf1[m], t0);
-        std::mem::swap(&mut mats.rho1[m], t1);
-        std::mem::swap(&mut mats.e1[m], t2);
+        commit(g, &mut mats.vf1[m], t0, ir, jr2);
+        commit(g, &mut mats.rho1[m], t1, ir, jr2);
+        commit(g, &mut mats.e1[m], t2, ir, jr2);
         if porous {
-            std::mem::swap(&mut mats.alpha1[m], t3);
-            std::mem::swap(&mut mats.epsv1[m], t4);
+            commit(g, &mut mats.alpha1[m], t3, ir, jr2);
+            commit(g, &mut mats.epsv1[m], t4, ir, jr2);
         }
     }
 }

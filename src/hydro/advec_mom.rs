@@ -11,7 +11,7 @@
 //! DeBar 1974; Benson 1992 §4.5), so total energy is conserved by the remap too.
 
 use super::advec_cell::{extents, spans};
-use super::kernel::{Row, at4, mc_slope, par_rows, pick};
+use super::kernel::{Row, at4, commit, mc_slope, par_rows, pick};
 use super::{Direction, Workspace};
 use crate::grid::Grid;
 
@@ -107,8 +107,8 @@ pub fn advec_mom(
             kl[c] = pick(empty | (mp < void_mass), 0.0, lu + lv);
         }
     });
-    std::mem::swap(xvel, &mut ws.node_u);
-    std::mem::swap(yvel, &mut ws.node_v);
+    commit(g, xvel, &mut ws.node_u, ir, jr);
+    commit(g, yvel, &mut ws.node_v, ir, jr);
     match ke_fix {
         KeFix::Off => {}
         KeFix::Heat => heat_cells(g, &ws.node_mass_post, &ws.ke_loss, e1, None),

@@ -95,6 +95,7 @@ unsafe impl<const N: usize> Sync for RowPtrs<N> {}
 /// output's window of that row. Rows go to rayon in parts ([`for_each_row`]); every value is written by
 /// exactly one task, so results do not depend on the thread count.
 pub fn par_rows<const N: usize>(g: &Grid, outs: [&mut [f64]; N], ir: Span, jr: Span, f: impl Fn(Row, [&mut [f64]; N]) + Sync) {
+    let (ir, jr) = g.clip(ir, jr);
     if ir.1 < ir.0 || jr.1 < jr.0 {
         return;
     }
@@ -114,6 +115,27 @@ pub fn par_rows<const N: usize>(g: &Grid, outs: [&mut [f64]; N], ir: Span, jr: S
         let windows = ptrs.0.map(|p| unsafe { std::slice::from_raw_parts_mut(p.add(start), n) });
         f(Row { start, n, j, i0: ir.0 }, windows)
     });
+}
+
+/// Makes `fresh`, which a kernel has just written over `ir × jr` (spans for the whole
+/// grid, as given to [`par_rows`]), the live array: a swap when the cycle updates the
+/// whole grid; with a window, a copy of the window's part, so that the live array
+/// keeps its values where the cycle does not go (a swap would bring in whatever the
+/// scratch array held there).
+pub fn commit(g: &Grid, live: &mut Vec<f64>, fresh: &mut Vec<f64>, ir: Span, jr: Span) {
+    if g.window.is_none() {
+        std::mem::swap(live, fresh);
+        return;
+    }
+    let (ir, jr) = g.clip(ir, jr);
+    if ir.1 < ir.0 {
+        return;
+    }
+    let n = (ir.1 - ir.0 + 1) as usize;
+    for j in jr.0..=jr.1 {
+        let start = g.idx(ir.0, j);
+        live[start..start + n].copy_from_slice(&fresh[start..start + n]);
+    }
 }
 
 /// Parts per thread that [`for_each_row`] cuts a range of rows into: two, so that a

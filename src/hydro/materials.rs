@@ -355,15 +355,17 @@ impl MaterialState {
             let (vf, rho, e, p, eos) = (&self.vf0[m], &self.rho0[m], &self.e0[m], &self.p[m], &self.eos[m]);
             let (ea, alpha) = (self.porosity.models[m].as_ref(), &self.alpha0[m]);
             // Rows in parallel, collected in row order: the same list for any thread count.
-            let failed: Vec<(usize, [f64; 4])> = (0..g.ny as isize)
+            let (ir, jr) = g.clip((0, g.nx as isize - 1), (0, g.ny as isize - 1));
+            let n = (ir.1 - ir.0 + 1).max(0) as usize;
+            let failed: Vec<(usize, [f64; 4])> = (jr.0..=jr.1)
                 .into_par_iter()
                 .flat_map_iter(|j| {
                     // Every limit is ≤ 0 (a stated one by validation, the strength
                     // model's by construction), so a cell in compression needs none:
                     // a scan of the row's windows finds the few in tension.
-                    let start = g.c(0, j);
-                    let (vf_row, p_row) = (&vf[start..][..g.nx], &p[start..][..g.nx]);
-                    (0..g.nx).filter(move |&i| !(vf_row[i] <= F_EPS || p_row[i] >= 0.0)).map(move |i| start + i)
+                    let start = g.c(ir.0, j);
+                    let (vf_row, p_row) = (&vf[start..][..n], &p[start..][..n]);
+                    (0..n).filter(move |&i| !(vf_row[i] <= F_EPS || p_row[i] >= 0.0)).map(move |i| start + i)
                 })
                 .filter_map(|k| {
                     let pmin = pmin_at(k);
@@ -519,8 +521,9 @@ impl MaterialState {
             return;
         }
         let mut delta = vec![0.0; nm];
-        for j in 0..g.ny as isize {
-            for i in 0..g.nx as isize {
+        let (ir, jr) = g.clip((0, g.nx as isize - 1), (0, g.ny as isize - 1));
+        for j in jr.0..=jr.1 {
+            for i in ir.0..=ir.1 {
                 let k = g.c(i, j);
                 let present = (0..nm).filter(|&m| self.vf1[m][k] > F_EPS).count();
                 let fsum: f64 = (0..nm).map(|m| self.vf1[m][k]).sum();

@@ -15,6 +15,7 @@
 //! thing, says what it reads and writes, and fills the halos of what it writes.
 
 mod accelerate;
+mod activity;
 mod advec_cell;
 mod advec_materials;
 mod advec_mom;
@@ -85,6 +86,9 @@ pub struct Workspace {
     pub ke_loss: Vec<f64>,
     /// Specific heat (J/kg) the DeBar fix added to each cell in the last sweep.
     pub heat: Vec<f64>,
+    /// Every cell's stable step of the last time it was computed (`skip_quiescent`).
+    #[serde(skip)]
+    pub dt_limit: Vec<f64>,
 }
 
 impl Workspace {
@@ -114,6 +118,7 @@ impl Workspace {
             hg_work: opt(),
             ke_loss: z(),
             heat: z(),
+            dt_limit: Vec::new(),
         }
     }
 }
@@ -148,6 +153,10 @@ pub struct Params {
     /// do; false: the longitudinal speed of the time step where there is strength.
     #[serde(default)]
     pub viscosity_bulk_sound: bool,
+    /// Update only the cells where something can change (stages `window` and
+    /// `activity`); the results are the same to the bit.
+    #[serde(default)]
+    pub skip_quiescent: bool,
 }
 
 /// Which of a cycle's two remap sweeps (their directions alternate from cycle to
@@ -169,6 +178,7 @@ pub enum Pass {
 /// The stages a cycle can contain.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Stage {
+    Window,
     Eos,
     VoidInsertion,
     Viscosity,
@@ -187,12 +197,14 @@ pub enum Stage {
     AdvecMaterials(Sweep),
     AdvecMom(Sweep),
     ResetField,
+    Activity,
     Tracers,
 }
 
 impl Stage {
     /// Every stage's name, in the order of [`Stage::kind`].
-    pub const NAMES: [&'static str; 19] = [
+    pub const NAMES: [&'static str; 21] = [
+        "window",
         "eos",
         "void_insertion",
         "viscosity",
@@ -211,31 +223,34 @@ impl Stage {
         "advec_materials",
         "advec_mom",
         "reset_field",
+        "activity",
         "tracers",
     ];
 
     /// The stage's index in [`Stage::NAMES`] (the sweep or pass aside).
     pub fn kind(self) -> usize {
         match self {
-            Stage::Eos => 0,
-            Stage::VoidInsertion => 1,
-            Stage::Viscosity => 2,
-            Stage::LongitudinalSpeed => 3,
-            Stage::Timestep => 4,
-            Stage::Strength => 5,
-            Stage::PdvPredict => 6,
-            Stage::Hourglass => 7,
-            Stage::Accelerate => 8,
-            Stage::VoidNodes(_) => 9,
-            Stage::FluxCalc => 10,
-            Stage::PdvCorrect => 11,
-            Stage::RelaxPressures => 12,
-            Stage::Compaction => 13,
-            Stage::AdvecCell(_) => 14,
-            Stage::AdvecMaterials(_) => 15,
-            Stage::AdvecMom(_) => 16,
-            Stage::ResetField => 17,
-            Stage::Tracers => 18,
+            Stage::Window => 0,
+            Stage::Eos => 1,
+            Stage::VoidInsertion => 2,
+            Stage::Viscosity => 3,
+            Stage::LongitudinalSpeed => 4,
+            Stage::Timestep => 5,
+            Stage::Strength => 6,
+            Stage::PdvPredict => 7,
+            Stage::Hourglass => 8,
+            Stage::Accelerate => 9,
+            Stage::VoidNodes(_) => 10,
+            Stage::FluxCalc => 11,
+            Stage::PdvCorrect => 12,
+            Stage::RelaxPressures => 13,
+            Stage::Compaction => 14,
+            Stage::AdvecCell(_) => 15,
+            Stage::AdvecMaterials(_) => 16,
+            Stage::AdvecMom(_) => 17,
+            Stage::ResetField => 18,
+            Stage::Activity => 19,
+            Stage::Tracers => 20,
         }
     }
 
@@ -250,7 +265,7 @@ impl Stage {
 pub fn stage_list(params: &Params, mats: Option<&MaterialState>, void_nodes: bool) -> Vec<Stage> {
     let strength = mats.is_some_and(|m| m.stress.is_some());
     let viscous = params.viscosity_linear > 0.0 || params.viscosity_quadratic > 0.0;
-    let mut stages = vec![Stage::Eos];
+    let mut stages = if params.skip_quiescent { vec![Stage::Window, Stage::Eos] } else { vec![Stage::Eos] };
     if mats.is_some_and(|m| m.min_pressure.iter().any(Option::is_some)) || strength {
         stages.push(Stage::VoidInsertion);
     }
@@ -292,6 +307,9 @@ pub fn stage_list(params: &Params, mats: Option<&MaterialState>, void_nodes: boo
         }
     }
     stages.push(Stage::ResetField);
+    if params.skip_quiescent {
+        stages.push(Stage::Activity);
+    }
     stages
 }
 
@@ -413,6 +431,10 @@ pub struct Solver {
     /// from the scene's initial state, which a restart sets up afresh.
     #[serde(skip)]
     pub void_node_mass: f64,
+    /// What stage `activity` learnt of where the grid is quiet (`skip_quiescent`);
+    /// not in a checkpoint: a restored run's first cycle updates the whole grid.
+    #[serde(skip)]
+    activity: Option<activity::Activity>,
 }
 
 impl Solver {
@@ -451,6 +473,7 @@ impl Solver {
             first_dt: None,
             void_node_mass,
             entered: [0; Stage::NAMES.len()],
+            activity: None,
         }
     }
 
@@ -526,6 +549,10 @@ impl Solver {
                 break;
             }
         }
+        self.state.grid.window = None;
+        if result.is_err() {
+            self.activity = None;
+        }
         self.cycle_seconds += t0.elapsed().as_secs_f64();
         result?;
         let remap_ke_loss = cx.ke_before.map(|k| k - self.totals().kinetic_energy);
@@ -536,6 +563,7 @@ impl Solver {
     fn run_stage(&mut self, stage: Stage, cx: &mut CycleContext) -> Result<(), SolverError> {
         self.entered[stage.kind()] += 1;
         match stage {
+            Stage::Window => self.stage_window(),
             Stage::Eos => self.stage_eos(),
             Stage::VoidInsertion => self.stage_void_insertion(),
             Stage::Viscosity => self.stage_viscosity(),
@@ -552,16 +580,28 @@ impl Solver {
             Stage::Compaction => self.stage_compaction(),
             Stage::AdvecCell(sweep) | Stage::AdvecMaterials(sweep) => {
                 if sweep == Sweep::First && cx.diagnose {
+                    // Only where nodes can move: elsewhere every term is +0.
                     let s = &self.state;
-                    cx.ke_before = Some(diagnostics::node_totals(&s.grid, &s.density0, &s.xvel1, &s.yvel1).2);
+                    cx.ke_before = Some(diagnostics::node_kinetic_energy(&s.grid, &s.density0, &s.xvel1, &s.yvel1, self.exact_window()));
                 }
                 self.stage_advec_cells(cx.direction(sweep), sweep == Sweep::First);
             }
             Stage::AdvecMom(sweep) => self.stage_advec_mom(cx.direction(sweep)),
             Stage::ResetField => self.stage_reset_field(cx),
+            Stage::Activity => self.stage_activity(),
             Stage::Tracers => self.stage_tracers(cx),
         }
         Ok(())
+    }
+
+    /// Tells the solver that its state was changed from outside the cycle (a test or a
+    /// study seeding a state): the derived fields and what stage `activity` learnt of
+    /// where the grid is quiet no longer hold.
+    pub fn state_changed(&mut self) {
+        self.eos_fresh = false;
+        if let Some(a) = self.activity.as_mut() {
+            a.reset();
+        }
     }
 
     /// How often each stage (by name) has been entered since the solver was built.

@@ -8,7 +8,7 @@
 //! power s:ε̇ of the step goes to heat in `pdv_correct` (all of it, as in iSALE), and
 //! the nodal forces take −(P + q) I + s.
 
-use super::kernel::{at4, par_rows, pick};
+use super::kernel::{at4, commit, par_rows, pick};
 use super::materials::{F_EPS, MaterialState};
 use crate::grid::Grid;
 use crate::strength::{self, Deviator, ReturnResult, SofteningFloor, StrengthParams};
@@ -109,12 +109,11 @@ impl StressState {
                 (o_xx[i], o_yy[i], o_xy[i], o_zz[i], o_dmg[i], o_pl[i]) = (st.xx, st.yy, st.xy, st.zz, d_new, pl[i] + ret.plastic_strain);
             }
         });
-        std::mem::swap(&mut self.sxx, t0);
-        std::mem::swap(&mut self.syy, t1);
-        std::mem::swap(&mut self.sxy, t2);
-        std::mem::swap(&mut self.szz, t3);
-        std::mem::swap(&mut self.damage, t4);
-        std::mem::swap(&mut self.plastic, t5);
+        for (live, fresh) in
+            [&mut self.sxx, &mut self.syy, &mut self.sxy, &mut self.szz, &mut self.damage, &mut self.plastic].into_iter().zip([t0, t1, t2, t3, t4, t5])
+        {
+            commit(g, live, fresh, all.0, all.1);
+        }
     }
 
     /// Stress power over the step, s : ε̇(ū) V Δt (J/m per cell), with ū the
@@ -171,12 +170,11 @@ impl StressState {
                 }
             });
         }
-        std::mem::swap(&mut self.sxx, t0);
-        std::mem::swap(&mut self.syy, t1);
-        std::mem::swap(&mut self.sxy, t2);
-        std::mem::swap(&mut self.damage, t3);
-        std::mem::swap(&mut self.plastic, t4);
-        std::mem::swap(&mut self.szz, t5);
+        for (live, fresh) in
+            [&mut self.sxx, &mut self.syy, &mut self.sxy, &mut self.damage, &mut self.plastic, &mut self.szz].into_iter().zip([t0, t1, t2, t3, t4, t5])
+        {
+            commit(g, live, fresh, all.0, all.1);
+        }
     }
 
     /// Every cell field the cycle carries (stress, damage, plastic strain), for the

@@ -31,7 +31,7 @@ impl super::Solver {
         }
         if let (Some(flow), Some(m)) = (self.tracer_flow(cx.dt), self.materials.as_ref()) {
             let q = t.record_viscosity.then_some(&self.ws.cell_b[..]);
-            t.advance_cached(&self.state.grid, &flow, m, self.state.time, &self.state.pressure, q);
+            t.advance_cached(&self.state.grid, &flow, m, self.state.time, &self.state.pressure, q, self.exact_window());
         }
         self.tracers = Some(t);
     }

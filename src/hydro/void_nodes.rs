@@ -87,7 +87,7 @@ mod tests {
 
     /// 4 × 4 cells of 1 mm; the left two columns hold matter, the right two a trace.
     fn half_void() -> (Grid, Vec<f64>) {
-        let g = Grid { nx: 4, ny: 4, dx: 1e-3, dy: 1e-3, x0: 0.0, y0: 0.0 };
+        let g = Grid { nx: 4, ny: 4, dx: 1e-3, dy: 1e-3, x0: 0.0, y0: 0.0, window: None };
         let mut rho = vec![0.0; g.len()];
         for j in -3..7isize {
             for i in -3..7isize {
@@ -132,7 +132,7 @@ mod tests {
 
     #[test]
     fn the_threshold_scales_with_the_least_dense_matter() {
-        let g = Grid { nx: 2, ny: 2, dx: 2e-6, dy: 5e-6, x0: 0.0, y0: 0.0 };
+        let g = Grid { nx: 2, ny: 2, dx: 2e-6, dy: 5e-6, x0: 0.0, y0: 0.0, window: None };
         let m = void_node_mass(&g, 1000.0);
         assert!((m / 1e-14 - 1.0).abs() < 1e-15, "{m}");
     }
@@ -151,8 +151,9 @@ impl super::Solver {
         let (g, ws, m_void) = (&s.grid, &mut self.ws, self.void_node_mass);
         node_masses(g, rho, &mut ws.node_mass_post);
         void_node_velocities(g, m_void, &ws.node_mass_post, &s.xvel1, &s.yvel1, &mut ws.node_u, &mut ws.node_v);
-        std::mem::swap(&mut s.xvel1, &mut ws.node_u);
-        std::mem::swap(&mut s.yvel1, &mut ws.node_v);
+        let nodes = ((0, g.nx as isize), (0, g.ny as isize));
+        super::kernel::commit(g, &mut s.xvel1, &mut ws.node_u, nodes.0, nodes.1);
+        super::kernel::commit(g, &mut s.yvel1, &mut ws.node_v, nodes.0, nodes.1);
         super::node_boundaries(g, &self.bc, &mut s.xvel1, &mut s.yvel1);
     }
 }

@@ -10,7 +10,7 @@
 //!                               units = "SI (m, kg, s, Pa, J/kg, K)",
 //!                               complete (0/1), incomplete_reason (abort only),
 //!                               and at finish/abort the run summary: cycles,
-//!                               wall_seconds, cell_updates_per_second, model_time,
+//!                               wall_seconds, cell_updates_per_second, skipped_share, model_time,
 //!                               mass_drift, energy_drift, momentum_drift[2], threads;
 //!                               planar-impact runs: the scene's derived facts
 //!                               (impact_velocity, cppr, cell_size, plates, plate_x_<name>,
@@ -247,8 +247,12 @@ pub struct RunSummary {
     pub model_time: f64,
     /// Wall-clock duration of the run, in s.
     pub wall_seconds: f64,
-    /// Throughput: cells times cycles per wall-clock second.
+    /// Throughput: cells times cycles per wall-clock second (the cells a cycle
+    /// skipped as quiet included: what an update of the whole grid would do).
     pub cell_updates_per_second: f64,
+    /// Share of those cell-updates skipped as quiet (`numerics.skip_quiescent`),
+    /// since the run (or its last restart) began.
+    pub skipped_share: f64,
     /// Relative change of total mass over the run (dimensionless).
     pub mass_drift: f64,
     /// Relative change of total energy over the run (dimensionless).
@@ -799,6 +803,7 @@ fn stage_summary(root: &Group, s: &RunSummary) -> Result<(), hdf5_pure::Error> {
     root.set_attr("model_time", AttrValue::F64(s.model_time))?;
     root.set_attr("wall_seconds", AttrValue::F64(s.wall_seconds))?;
     root.set_attr("cell_updates_per_second", AttrValue::F64(s.cell_updates_per_second))?;
+    root.set_attr("skipped_share", AttrValue::F64(s.skipped_share))?;
     root.set_attr("mass_drift", AttrValue::F64(s.mass_drift))?;
     root.set_attr("energy_drift", AttrValue::F64(s.energy_drift))?;
     root.set_attr("momentum_drift", AttrValue::F64Array(s.momentum_drift.to_vec()))?;
@@ -904,6 +909,7 @@ mod tests {
             model_time: 2e-6,
             wall_seconds: 1.5,
             cell_updates_per_second: 400.0,
+            skipped_share: 0.25,
             mass_drift: 1e-15,
             energy_drift: -2e-12,
             momentum_drift: [3e-14, -4e-14],

@@ -20,6 +20,7 @@ pub fn grid(scene: &Scene) -> Grid {
         dy: scene.grid.size[1] / ny as f64,
         x0: scene.grid.origin[0],
         y0: scene.grid.origin[1],
+        window: None,
     }
 }
 
@@ -57,6 +58,7 @@ pub fn params(scene: &Scene) -> Params {
         },
         remap_ke_fix: n.remap_ke_fix,
         viscosity_bulk_sound: n.viscosity_sound_speed == crate::config::ViscositySoundSpeed::Bulk,
+        skip_quiescent: n.skip_quiescent,
     }
 }
 

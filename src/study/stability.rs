@@ -618,7 +618,7 @@ pub fn seed_slivers(s: &mut Solver, f: f64) {
     }
     s.bc.fill_cells(&g, &mut s.state.density0);
     s.bc.fill_cells(&g, &mut s.state.energy0);
-    s.eos_fresh = false;
+    s.state_changed();
 }
 
 /// Fraction of phase `n` (materials, then void) in cell `k`.

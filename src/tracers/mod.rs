@@ -163,7 +163,7 @@ impl Tracers {
     /// reads its material's state at the new position and updates the peaks at
     /// model time `time`.
     pub fn advance(&mut self, g: &Grid, flow: &Flow, mats: &MaterialState, time: f64) {
-        self.move_and_observe(g, flow, mats, time, |m, k| own_state(mats, m, k));
+        self.move_and_observe(g, flow, mats, time, None, |m, k| own_state(mats, m, k));
     }
 
     /// As [`Tracers::advance`], for the solver's own tracers: it observes the level-0
@@ -172,14 +172,28 @@ impl Tracers {
     /// `cell_pressure` is the cells' partial pressure of that EOS and `q` the cells'
     /// artificial viscosity of the same state (read only as [`Tracers::record`] and
     /// [`Tracers::record_viscosity`] ask).
-    pub(crate) fn advance_cached(&mut self, g: &Grid, flow: &Flow, mats: &MaterialState, time: f64, cell_pressure: &[f64], q: Option<&[f64]>) {
+    ///
+    /// With `exact` (the cycle's exact window, `skip_quiescent`) only the tracers in
+    /// its cells move and observe: the others sit in quiet cells, where neither
+    /// happens to change anything.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn advance_cached(
+        &mut self,
+        g: &Grid,
+        flow: &Flow,
+        mats: &MaterialState,
+        time: f64,
+        cell_pressure: &[f64],
+        q: Option<&[f64]>,
+        exact: Option<Cells>,
+    ) {
         match (self.record, q) {
-            (Record::Material, None) => self.move_and_observe(g, flow, mats, time, |m, k| cached_state(mats, m, k)),
-            (Record::Material, Some(q)) => self.move_and_observe(g, flow, mats, time, |m, k| {
+            (Record::Material, None) => self.move_and_observe(g, flow, mats, time, exact, |m, k| cached_state(mats, m, k)),
+            (Record::Material, Some(q)) => self.move_and_observe(g, flow, mats, time, exact, |m, k| {
                 let (p, t, phi) = cached_state(mats, m, k);
                 (p + q[k], t, phi)
             }),
-            (Record::Cell, q) => self.move_and_observe(g, flow, mats, time, |m, k| {
+            (Record::Cell, q) => self.move_and_observe(g, flow, mats, time, exact, |m, k| {
                 let (_, _, phi) = cached_state(mats, m, k);
                 (cell_pressure[k] + q.map_or(0.0, |q| q[k]), cell_temperature(mats, k), phi)
             }),
@@ -188,7 +202,15 @@ impl Tracers {
 
     /// Each tracer in one pass: its move, then its own material's state in the cell
     /// the move ended in (found on the way), its current volume and its peaks.
-    fn move_and_observe(&mut self, g: &Grid, flow: &Flow, mats: &MaterialState, time: f64, state: impl Fn(usize, usize) -> (f64, f64, f64) + Sync) {
+    fn move_and_observe(
+        &mut self,
+        g: &Grid,
+        flow: &Flow,
+        mats: &MaterialState,
+        time: f64,
+        exact: Option<Cells>,
+        state: impl Fn(usize, usize) -> (f64, f64, f64) + Sync,
+    ) {
         let motion = self.motion;
         let place = (self.x.par_chunks_mut(CHUNK), self.y.par_chunks_mut(CHUNK), self.material.par_chunks(CHUNK), self.mass.par_chunks(CHUNK));
         let current = (
@@ -206,6 +228,11 @@ impl Tracers {
         let chunks = (place.into_par_iter(), current.into_par_iter(), peaks.into_par_iter());
         chunks.into_par_iter().for_each(|((x, y, material, mass), (p, t, phi, vol), (pp, ppt, pt, ptt))| {
             for n in 0..x.len() {
+                if let Some(((i0, i1), (j0, j1))) = exact
+                    && motion::cell_ij(g, x[n], y[n]).is_none_or(|(i, j)| i < i0 || i > i1 || j < j0 || j > j1)
+                {
+                    continue;
+                }
                 let m = material[n] as usize;
                 let (nx, ny, cell) = match motion {
                     Motion::Velocity => {
@@ -241,6 +268,9 @@ impl Tracers {
         out as f64 / self.len() as f64
     }
 }
+
+/// An inclusive box of cells, (i0, i1) × (j0, j1).
+pub(crate) type Cells = ((isize, isize), (isize, isize));
 
 /// Index of the interior cell holding (x, y), None outside the domain.
 pub fn cell_of(g: &Grid, x: f64, y: f64) -> Option<usize> {

@@ -1,0 +1,228 @@
+//! Stages `window` and `activity`: a cycle skips the cells where nothing can
+//! change (`numerics.skip_quiescent`, docs/physics.md §1.9), with results identical
+//! to the bit to an update of the whole grid.
+//!
+//! A cell is *quiet* when none of its carried state (ρ, e, per material f, ρ, e, α,
+//! ε_v, the stress, damage and plastic strain) changed in the last cycle, bit for
+//! bit, and its corner nodes are at rest. What a cycle does to a cell depends only on
+//! the state within the cycle's stencil reach of it, so a quiet cell farther than
+//! that reach from every cell that is not quiet stays as it is; and since its nodes
+//! are at rest every flux and force through it is zero whatever the step, so it
+//! stays so the next cycle too. The cycle therefore updates only the box `exact`:
+//! the cells that are not quiet, widened by [`REACH`] (clipped to the domain, the
+//! whole axis along a periodic one).
+//!
+//! The loops of the cycle run over `cells`, `exact` widened by a further [`RING`].
+//! The ring's cells read, at the ring's outer edge, derived fields (pressures,
+//! fluxes, interface planes) left there by an earlier cycle, not this one's; an error
+//! from there moves inward by at most a stencil per stage, so the ring, deeper than
+//! the whole cycle's reach, keeps it out of `exact`. The ring's carried state is
+//! then put back as it was when the cycle began (stage `activity`): those cells are
+//! quiet, so that is what an update of the whole grid leaves there.
+
+use crate::grid::{Grid, Window};
+
+/// Cells by which a quiet cell must be away from one that is not, to be sure to stay
+/// quiet this cycle: more than the cycle's stencils reach (every stage reads at most
+/// three cells or nodes away along each axis, and the cycle has fewer than twenty).
+pub const REACH: isize = 32;
+
+/// Depth of the ring around `exact` that the cycle also computes, to hold off what
+/// its outer edge reads from earlier cycles (see the module docs).
+pub const RING: isize = 32;
+
+/// What the stages `window` and `activity` hand from one cycle to the next.
+#[derive(Default)]
+pub struct Activity {
+    /// The window of the next cycle; None: the whole grid (the first cycle, or after
+    /// anything changed the state from outside the cycle).
+    next: Option<Window>,
+    /// The window of the cycle running, None: the whole grid.
+    current: Option<Window>,
+    /// The carried fields as the cycle began, over its window (whole padded arrays,
+    /// so that indices are those of the fields).
+    snapshot: Vec<Vec<f64>>,
+    /// Cell-updates the cycles so far computed (window cells, ring included), and
+    /// those a whole-grid update would have.
+    computed: u64,
+    offered: u64,
+}
+
+impl Activity {
+    /// The window of the cycle running (None: the whole grid).
+    pub fn current(&self) -> Option<Window> {
+        self.current
+    }
+
+    /// The share of cell-updates skipped so far (0 to 1).
+    pub fn skipped_share(&self) -> f64 {
+        if self.offered == 0 { 0.0 } else { 1.0 - self.computed as f64 / self.offered as f64 }
+    }
+
+    /// Forgets what was learnt: the next cycle updates the whole grid.
+    pub fn reset(&mut self) {
+        self.next = None;
+    }
+}
+
+/// The part of the padded arrays a window covers: its cells and the nodes around
+/// them, as inclusive ranges.
+fn covered(g: &Grid, w: Option<Window>) -> ((isize, isize), (isize, isize)) {
+    match w {
+        None => ((0, g.nx as isize), (0, g.ny as isize)),
+        Some(w) if w.is_empty() => ((0, -1), (0, -1)),
+        Some(w) => {
+            let ((i0, i1), (j0, j1)) = w.cells;
+            ((i0, i1 + 1), (j0, j1 + 1))
+        }
+    }
+}
+
+/// Copies `from` into `to` over the inclusive box `(ir, jr)` of the padded layout.
+fn copy_box(g: &Grid, from: &[f64], to: &mut [f64], (ir, jr): ((isize, isize), (isize, isize))) {
+    if ir.1 < ir.0 || jr.1 < jr.0 {
+        return;
+    }
+    let n = (ir.1 - ir.0 + 1) as usize;
+    for j in jr.0..=jr.1 {
+        let s = g.idx(ir.0, j);
+        to[s..s + n].copy_from_slice(&from[s..s + n]);
+    }
+}
+
+/// The parts of the box `all` outside the box `inner` (which it contains): the rows
+/// below and above `inner`, and the two side strips along its rows.
+fn ring(all: ((isize, isize), (isize, isize)), inner: ((isize, isize), (isize, isize))) -> [((isize, isize), (isize, isize)); 4] {
+    let ((a0, a1), (b0, b1)) = all;
+    let ((i0, i1), (j0, j1)) = inner;
+    if i1 < i0 || j1 < j0 {
+        let none = ((0, -1), (0, -1));
+        return [all, none, none, none];
+    }
+    [((a0, a1), (b0, j0 - 1)), ((a0, a1), (j1 + 1, b1)), ((a0, i0 - 1), (j0, j1)), ((i1 + 1, a1), (j0, j1))]
+}
+
+/// The window around the cells `busy` (inclusive box; None: no cell is busy) on a
+/// grid whose axes are periodic as `periodic` says.
+fn window_around(g: &Grid, busy: Option<((isize, isize), (isize, isize))>, periodic: [bool; 2]) -> Option<Window> {
+    let n = [g.nx as isize, g.ny as isize];
+    let Some(busy) = busy else {
+        let empty = ((0, -1), (0, -1));
+        return Some(Window { cells: empty, exact: empty });
+    };
+    let widen = |(lo, hi): (isize, isize), by: isize, axis: usize| {
+        if periodic[axis] { (0, n[axis] - 1) } else { ((lo - by).max(0), (hi + by).min(n[axis] - 1)) }
+    };
+    let exact = (widen(busy.0, REACH, 0), widen(busy.1, REACH, 1));
+    let cells = (widen(busy.0, REACH + RING, 0), widen(busy.1, REACH + RING, 1));
+    if cells == ((0, n[0] - 1), (0, n[1] - 1)) {
+        return None;
+    }
+    Some(Window { cells, exact })
+}
+
+impl super::Solver {
+    /// The carried fields of the state, cell and node ones alike.
+    fn carried_fields(&mut self) -> Vec<&mut Vec<f64>> {
+        let s = &mut self.state;
+        let mut out = vec![&mut s.density0, &mut s.energy0, &mut s.xvel0, &mut s.yvel0];
+        if let Some(m) = self.materials.as_mut() {
+            out.extend(m.vf0.iter_mut().chain(m.rho0.iter_mut()).chain(m.e0.iter_mut()));
+            out.extend(m.alpha0.iter_mut().chain(m.epsv0.iter_mut()).filter(|a| !a.is_empty()));
+            if let Some(t) = m.stress.as_mut() {
+                out.extend(t.fields_mut());
+            }
+        }
+        out
+    }
+
+    /// Stage `window`. Reads the carried state. Chooses the cells this cycle
+    /// updates (from what the last one found moving) and keeps their carried state
+    /// as it is, for stage `activity`.
+    pub(super) fn stage_window(&mut self) {
+        let mut act = self.activity.take().unwrap_or_default();
+        act.current = act.next;
+        let g = self.state.grid.clone();
+        let fields = self.carried_fields();
+        act.snapshot.resize_with(fields.len(), Vec::new);
+        let region = covered(&g, act.current);
+        for (keep, field) in act.snapshot.iter_mut().zip(fields) {
+            keep.resize(field.len(), 0.0);
+            copy_box(&g, field, keep, region);
+        }
+        self.state.grid.window = act.current;
+        act.offered += g.cells() as u64;
+        act.computed += match act.current {
+            None => g.cells() as u64,
+            Some(w) if w.is_empty() => 0,
+            Some(w) => ((w.cells.0.1 - w.cells.0.0 + 1) * (w.cells.1.1 - w.cells.1.0 + 1)) as u64,
+        };
+        self.activity = Some(act);
+    }
+
+    /// Stage `activity`. Reads the carried state and the copy stage `window` kept.
+    /// Puts the ring back as it was; finds the cells of the exact part that changed or
+    /// whose nodes move, and from them the next cycle's window.
+    pub(super) fn stage_activity(&mut self) {
+        let mut act = self.activity.take().expect("stage window runs first");
+        let g = self.state.grid.clone();
+        let current = act.current;
+        let exact = covered(&g, current.map(|w| Window { cells: w.exact, exact: w.exact }));
+        let mut busy: Option<((isize, isize), (isize, isize))> = None;
+        let mut mark = |(i0, i1): (isize, isize), j: isize| {
+            // Index (i, j) of a node is a corner of cells (i − 1 … i, j − 1 … j).
+            let (i0, i1, j0, j1) = ((i0 - 1).max(0), i1.min(g.nx as isize - 1), (j - 1).max(0), j.min(g.ny as isize - 1));
+            busy = Some(match busy {
+                None => ((i0, i1), (j0, j1)),
+                Some(((a, b), (c, d))) => ((a.min(i0), b.max(i1)), (c.min(j0), d.max(j1))),
+            });
+        };
+        let periodic = [self.bc.x_low == crate::config::BoundaryKind::Periodic, self.bc.y_low == crate::config::BoundaryKind::Periodic];
+        let snapshot = &act.snapshot;
+        let mut fields = self.carried_fields();
+        if let Some(w) = current {
+            for (keep, field) in snapshot.iter().zip(fields.iter_mut()) {
+                for part in ring(covered(&g, Some(w)), exact) {
+                    copy_box(&g, keep, field, part);
+                }
+            }
+        }
+        let (ir, jr) = exact;
+        let n = (ir.1 - ir.0 + 1).max(0) as usize;
+        for j in jr.0..=jr.1 {
+            let s = g.idx(ir.0, j);
+            let mut span: Option<(usize, usize)> = None;
+            let mut widen = |first: Option<usize>, last: Option<usize>| {
+                if let (Some(a), Some(b)) = (first, last) {
+                    span = Some(span.map_or((a, b), |(x, y)| (x.min(a), y.max(b))));
+                }
+            };
+            for (n_field, (keep, field)) in snapshot.iter().zip(fields.iter()).enumerate() {
+                let (old, new) = (&keep[s..s + n], &field[s..s + n]);
+                let differs = |k: &usize| old[*k].to_bits() != new[*k].to_bits();
+                widen((0..n).find(differs), (0..n).rev().find(differs));
+                if n_field == 2 || n_field == 3 {
+                    // Node velocities: at rest means zero.
+                    let moving = |k: &usize| new[*k] != 0.0;
+                    widen((0..n).find(moving), (0..n).rev().find(moving));
+                }
+            }
+            if let Some((a, b)) = span {
+                mark((ir.0 + a as isize, ir.0 + b as isize), j);
+            }
+        }
+        act.next = window_around(&g, busy, periodic);
+        self.activity = Some(act);
+    }
+
+    /// The share of cell-updates the cycles so far skipped as quiet (0 without
+    /// `skip_quiescent`).
+    pub fn skipped_share(&self) -> f64 {
+        self.activity.as_ref().map_or(0.0, Activity::skipped_share)
+    }
+
+    /// The exact part of the running cycle's window (None: the whole grid).
+    pub(super) fn exact_window(&self) -> Option<((isize, isize), (isize, isize))> {
+        self.activity.as_ref().and_then(Activity::current).map(|w| w.exact)
+    }
+}
