@@ -34,6 +34,9 @@ pub struct Grid {
     pub window: Option<Window>,
 }
 
+/// An inclusive box of cells, (i0, i1) × (j0, j1).
+pub type Cells = ((isize, isize), (isize, isize));
+
 /// The part of the grid one cycle updates (`numerics.skip_quiescent`, docs/physics.md
 /// §1.9): every loop of the cycle runs over `cells` instead of the interior, its halo
 /// ranges shifted with it; only `exact`, `cells` less a ring as deep as the cycle's

@@ -121,32 +121,41 @@ fn window_around(g: &Grid, busy: Option<((isize, isize), (isize, isize))>, perio
     Some(Window { cells, exact })
 }
 
+/// A carried field: its live values and, if it has two levels, the other one (the
+/// values the cycle began with, once stage `reset_field` has swapped them).
+type Carried<'a> = (&'a mut Vec<f64>, Option<&'a Vec<f64>>);
+
 impl super::Solver {
-    /// The carried fields of the state, cell and node ones alike.
-    fn carried_fields(&mut self) -> Vec<&mut Vec<f64>> {
+    /// The carried fields of the state, cell and node ones alike, each with its
+    /// level 1 where it has one; the one-level ones (stress, damage, plastic strain)
+    /// last.
+    fn carried_fields(&mut self) -> Vec<Carried<'_>> {
         let s = &mut self.state;
-        let mut out = vec![&mut s.density0, &mut s.energy0, &mut s.xvel0, &mut s.yvel0];
+        let mut out: Vec<Carried<'_>> =
+            vec![(&mut s.density0, Some(&s.density1)), (&mut s.energy0, Some(&s.energy1)), (&mut s.xvel0, Some(&s.xvel1)), (&mut s.yvel0, Some(&s.yvel1))];
         if let Some(m) = self.materials.as_mut() {
-            out.extend(m.vf0.iter_mut().chain(m.rho0.iter_mut()).chain(m.e0.iter_mut()));
-            out.extend(m.alpha0.iter_mut().chain(m.epsv0.iter_mut()).filter(|a| !a.is_empty()));
+            for (a, b) in [(&mut m.vf0, &m.vf1), (&mut m.rho0, &m.rho1), (&mut m.e0, &m.e1), (&mut m.alpha0, &m.alpha1), (&mut m.epsv0, &m.epsv1)] {
+                out.extend(a.iter_mut().zip(b.iter()).filter(|(a, _)| !a.is_empty()).map(|(a, b)| (a, Some(b))));
+            }
             if let Some(t) = m.stress.as_mut() {
-                out.extend(t.fields_mut());
+                out.extend(t.fields_mut().into_iter().map(|f| (f, None)));
             }
         }
         out
     }
 
     /// Stage `window`. Reads the carried state. Chooses the cells this cycle
-    /// updates (from what the last one found moving) and keeps their carried state
-    /// as it is, for stage `activity`.
+    /// updates (from what the last one found moving) and keeps the one-level carried
+    /// fields there as they are, for stage `activity` (the two-level ones keep
+    /// themselves: level 1 holds them after the swap).
     pub(super) fn stage_window(&mut self) {
         let mut act = self.activity.take().unwrap_or_default();
         act.current = act.next;
         let g = self.state.grid.clone();
-        let fields = self.carried_fields();
-        act.snapshot.resize_with(fields.len(), Vec::new);
         let region = covered(&g, act.current);
-        for (keep, field) in act.snapshot.iter_mut().zip(fields) {
+        let one_level: Vec<&mut Vec<f64>> = self.carried_fields().into_iter().filter(|(_, other)| other.is_none()).map(|(f, _)| f).collect();
+        act.snapshot.resize_with(one_level.len(), Vec::new);
+        for (keep, field) in act.snapshot.iter_mut().zip(one_level) {
             keep.resize(field.len(), 0.0);
             copy_box(&g, field, keep, region);
         }
@@ -157,18 +166,20 @@ impl super::Solver {
             Some(w) if w.is_empty() => 0,
             Some(w) => ((w.cells.0.1 - w.cells.0.0 + 1) * (w.cells.1.1 - w.cells.1.0 + 1)) as u64,
         };
+        self.failed_cells = None;
         self.activity = Some(act);
     }
 
-    /// Stage `activity`. Reads the carried state and the copy stage `window` kept.
-    /// Puts the ring back as it was; finds the cells of the exact part that changed or
+    /// Stage `activity`. Reads the carried state, level 1 and the copy stage `window`
+    /// kept. Puts the ring back as it was; finds the cells of the exact part that
+    /// changed (or failed in tension: void insertion changes level 0 in place) or
     /// whose nodes move, and from them the next cycle's window.
     pub(super) fn stage_activity(&mut self) {
         let mut act = self.activity.take().expect("stage window runs first");
         let g = self.state.grid.clone();
         let current = act.current;
         let exact = covered(&g, current.map(|w| Window { cells: w.exact, exact: w.exact }));
-        let mut busy: Option<((isize, isize), (isize, isize))> = None;
+        let mut busy: Option<((isize, isize), (isize, isize))> = self.failed_cells;
         let mut mark = |(i0, i1): (isize, isize), j: isize| {
             // Index (i, j) of a node is a corner of cells (i − 1 … i, j − 1 … j).
             let (i0, i1, j0, j1) = ((i0 - 1).max(0), i1.min(g.nx as isize - 1), (j - 1).max(0), j.min(g.ny as isize - 1));
@@ -179,11 +190,13 @@ impl super::Solver {
         };
         let periodic = [self.bc.x_low == crate::config::BoundaryKind::Periodic, self.bc.y_low == crate::config::BoundaryKind::Periodic];
         let snapshot = &act.snapshot;
-        let mut fields = self.carried_fields();
+        let mut kept = snapshot.iter();
+        let mut fields: Vec<(&mut Vec<f64>, &Vec<f64>)> =
+            self.carried_fields().into_iter().map(|(f, other)| (f, other.unwrap_or_else(|| kept.next().expect("a kept copy per one-level field")))).collect();
         if let Some(w) = current {
-            for (keep, field) in snapshot.iter().zip(fields.iter_mut()) {
+            for (field, old) in fields.iter_mut() {
                 for part in ring(covered(&g, Some(w)), exact) {
-                    copy_box(&g, keep, field, part);
+                    copy_box(&g, old, field, part);
                 }
             }
         }
@@ -197,7 +210,7 @@ impl super::Solver {
                     span = Some(span.map_or((a, b), |(x, y)| (x.min(a), y.max(b))));
                 }
             };
-            for (n_field, (keep, field)) in snapshot.iter().zip(fields.iter()).enumerate() {
+            for (n_field, (field, keep)) in fields.iter().enumerate() {
                 let (old, new) = (&keep[s..s + n], &field[s..s + n]);
                 let differs = |k: &usize| old[*k].to_bits() != new[*k].to_bits();
                 widen((0..n).find(differs), (0..n).rev().find(differs));

@@ -339,10 +339,12 @@ impl MaterialState {
         self.stress.is_some() || self.temperature_for_tracers
     }
 
-    /// Tension cut-off by void insertion; returns how many cells failed.
-    pub fn insert_void(&mut self, g: &Grid) -> u64 {
+    /// Tension cut-off by void insertion; returns how many cells failed, and the box
+    /// of cells (inclusive (i, j) ranges) that holds them.
+    pub fn insert_void(&mut self, g: &Grid) -> (u64, Option<crate::grid::Cells>) {
         use rayon::prelude::*;
         let mut events = 0;
+        let mut within: Option<crate::grid::Cells> = None;
         let with_t = self.needs_temperature();
         for m in 0..self.count() {
             let fixed = self.min_pressure[m];
@@ -379,6 +381,10 @@ impl MaterialState {
                 })
                 .collect();
             events += failed.len() as u64;
+            for &(k, _) in &failed {
+                let (i, j) = ((k % g.stride()) as isize - crate::grid::GHOST as isize, (k / g.stride()) as isize - crate::grid::GHOST as isize);
+                within = Some(within.map_or(((i, i), (j, j)), |((a, b), (c, d))| ((a.min(i), b.max(i)), (c.min(j), d.max(j)))));
+            }
             for (k, [f, r, pmin, t]) in failed {
                 self.vf0[m][k] = f;
                 self.rho0[m][k] = r;
@@ -389,7 +395,7 @@ impl MaterialState {
             }
         }
         self.void_insertions += events;
-        events
+        (events, within)
     }
 
     /// Recomputes the cell's partial pressure and sound speed from per-material values.

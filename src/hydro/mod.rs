@@ -435,6 +435,11 @@ pub struct Solver {
     /// not in a checkpoint: a restored run's first cycle updates the whole grid.
     #[serde(skip)]
     activity: Option<activity::Activity>,
+    /// The box of the cells that failed in tension this cycle (stage
+    /// `void_insertion`), which change level 0 in place: stage `activity` counts
+    /// them as changed.
+    #[serde(skip)]
+    failed_cells: Option<crate::grid::Cells>,
 }
 
 impl Solver {
@@ -474,6 +479,7 @@ impl Solver {
             void_node_mass,
             entered: [0; Stage::NAMES.len()],
             activity: None,
+            failed_cells: None,
         }
     }
 

@@ -9,7 +9,9 @@ impl super::Solver {
         let t0 = std::time::Instant::now();
         let s = &mut self.state;
         let m = self.materials.as_mut().expect("void insertion runs with per-material state");
-        if m.insert_void(&s.grid) > 0 {
+        let (events, within) = m.insert_void(&s.grid);
+        self.failed_cells = within;
+        if events > 0 {
             m.cell_pressure(&s.grid, false, &mut s.pressure, &mut s.soundspeed);
             for a in m.vf0.iter_mut().chain(m.rho0.iter_mut()) {
                 self.bc.fill_cells(&s.grid, a);

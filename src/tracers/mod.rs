@@ -185,7 +185,7 @@ impl Tracers {
         time: f64,
         cell_pressure: &[f64],
         q: Option<&[f64]>,
-        exact: Option<Cells>,
+        exact: Option<crate::grid::Cells>,
     ) {
         match (self.record, q) {
             (Record::Material, None) => self.move_and_observe(g, flow, mats, time, exact, |m, k| cached_state(mats, m, k)),
@@ -208,7 +208,7 @@ impl Tracers {
         flow: &Flow,
         mats: &MaterialState,
         time: f64,
-        exact: Option<Cells>,
+        exact: Option<crate::grid::Cells>,
         state: impl Fn(usize, usize) -> (f64, f64, f64) + Sync,
     ) {
         let motion = self.motion;
@@ -268,9 +268,6 @@ impl Tracers {
         out as f64 / self.len() as f64
     }
 }
-
-/// An inclusive box of cells, (i0, i1) × (j0, j1).
-pub(crate) type Cells = ((isize, isize), (isize, isize));
 
 /// Index of the interior cell holding (x, y), None outside the domain.
 pub fn cell_of(g: &Grid, x: f64, y: f64) -> Option<usize> {
