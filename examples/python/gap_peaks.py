@@ -1,0 +1,100 @@
+#!/usr/bin/env python3
+"""Matrix peak pressure against the distance to the nearest chondrule, lee and stoss side.
+
+Usage: python3 gap_peaks.py RUN.h5 [--plate sample] [-o OUT.png]
+
+For every matrix tracer of one plate (default: sample): the distance of its start
+point from the nearest chondrule surface (the boundary cells of the t = 0 chondrule
+fraction, periodic along y), in mean chondrule radii, and the side: "lee" when that
+surface point lies behind the tracer (smaller x: the shock met the chondrule
+first), "stoss" when it lies ahead (the matrix is driven against that face). Prints
+the volume-weighted mean peak pressure per distance band and side, and draws it.
+Needs h5py, numpy and matplotlib.
+"""
+
+import argparse
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+BANDS = [0.0, 0.1, 0.25, 0.5, 1.0, 2.0, 4.0]
+
+
+def names(attr):
+    """A name list attribute: an array of strings, or one comma-joined string."""
+    def text(x):
+        return x.decode() if isinstance(x, (bytes, np.bytes_)) else str(x)
+    if isinstance(attr, (bytes, np.bytes_, str)):
+        return text(attr).split(",")
+    return [text(x) for x in np.asarray(attr).ravel()]
+
+
+def surface_points(f):
+    """Centres (x, y) of the chondrule cells at t = 0 that border a non-chondrule cell."""
+    solid = f["fields/000000/vfrac_chondrule"][()] > 0.5  # (ny, nx)
+    inner = solid.copy()
+    inner[:, 1:] &= solid[:, :-1]
+    inner[:, :-1] &= solid[:, 1:]
+    inner &= np.roll(solid, 1, axis=0) & np.roll(solid, -1, axis=0)  # periodic along y
+    j, i = np.nonzero(solid & ~inner)
+    return f["grid/x_cells"][()][i], f["grid/y_cells"][()][j]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("run", help="mesoshock run file (.h5) of a planar-impact scene")
+    ap.add_argument("--plate", default="sample")
+    ap.add_argument("-o", "--output", default="gap_peaks.png")
+    a = ap.parse_args()
+    with h5py.File(a.run, "r") as f:
+        t = f["tracers"]
+        plates, materials = names(t.attrs["plate_names"]), names(t.attrs["material_names"])
+        if a.plate not in plates or "matrix" not in materials:
+            raise SystemExit(f"need a plate {a.plate!r} and a matrix; plates: {', '.join(plates)}; materials: {', '.join(materials)}")
+        keep = (t["plate"][()] == plates.index(a.plate)) & (t["material"][()] == materials.index("matrix"))
+        peak = t["peak/pressure"][()][keep] * 1e-9
+        volume = t["volume0"][()][keep]
+        x, y = t["x0"][()][keep], t["y0"][()][keep]
+        radius = f.attrs["cell_size"] * f.attrs["cppr"]
+        width = f.attrs["sample_width"]
+        sx, sy = surface_points(f)
+    if sx.size == 0:
+        raise SystemExit("no chondrule in this run")
+    dist, lee = np.empty(x.size), np.empty(x.size, dtype=bool)
+    for s in range(0, x.size, 2048):  # in chunks: tracers × surface cells at once
+        dx = sx[None, :] - x[s:s + 2048, None]
+        dy = sy[None, :] - y[s:s + 2048, None]
+        dy -= width * np.round(dy / width)
+        d2 = dx * dx + dy * dy
+        k = np.argmin(d2, axis=1)
+        dist[s:s + 2048] = np.sqrt(d2[np.arange(k.size), k]) / radius
+        lee[s:s + 2048] = dx[np.arange(k.size), k] < 0.0
+    finite = np.isfinite(peak)
+    print(f"{a.run}: {keep.sum()} {a.plate} matrix tracers, mean peak {np.average(peak[finite], weights=volume[finite]):.2f} GPa")
+    print("band (mean radii)   lee: n, mean peak (GPa)   stoss: n, mean peak (GPa)")
+    rows = []
+    for lo, hi in zip(BANDS[:-1], BANDS[1:]):
+        row = [lo, hi]
+        for side in (lee, ~lee):
+            m = finite & side & (dist >= lo) & (dist < hi)
+            row += [int(m.sum()), np.average(peak[m], weights=volume[m]) if m.any() else np.nan]
+        rows.append(row)
+        print(f"[{lo:4.2f}, {hi:4.2f})        {row[2]:6d} {row[3]:6.2f}             {row[4]:6d} {row[5]:6.2f}")
+    fig, ax = plt.subplots(figsize=(7, 4.5), layout="constrained")
+    mid = [0.5 * (r[0] + r[1]) for r in rows]
+    ax.plot(mid, [r[3] for r in rows], "o-", label="lee side (chondrule behind)")
+    ax.plot(mid, [r[5] for r in rows], "s-", label="stoss side (chondrule ahead)")
+    ax.set_xlabel("distance from the nearest chondrule surface (mean radii)")
+    ax.set_ylabel("mean peak pressure (GPa)")
+    ax.set_title(f"Matrix peak pressure across the gaps, {a.plate} tracers", fontsize=11)
+    ax.legend()
+    fig.savefig(a.output, dpi=150)
+    print(f"wrote {a.output}")
+
+
+if __name__ == "__main__":
+    main()
