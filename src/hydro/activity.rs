@@ -90,6 +90,19 @@ fn copy_box(g: &Grid, from: &[f64], to: &mut [f64], (ir, jr): ((isize, isize), (
     }
 }
 
+/// Widens the span of changed indices of a row to hold `k`.
+fn widen(span: &mut Option<(usize, usize)>, k: Option<usize>) {
+    if let Some(k) = k {
+        *span = Some(span.map_or((k, k), |(a, b)| (a.min(k), b.max(k))));
+    }
+}
+
+/// The indices of a row of `n` that lie outside `span`: `0..left` and `right..n`
+/// (the whole row when there is no span yet, scanned from both ends).
+fn outside(span: Option<(usize, usize)>, n: usize) -> (usize, usize) {
+    span.map_or((n, 0), |(a, b)| (a, b + 1))
+}
+
 /// The parts of the box `all` outside the box `inner` (which it contains): the rows
 /// below and above `inner`, and the two side strips along its rows.
 fn ring(all: ((isize, isize), (isize, isize)), inner: ((isize, isize), (isize, isize))) -> [((isize, isize), (isize, isize)); 4] {
@@ -205,19 +218,24 @@ impl super::Solver {
         for j in jr.0..=jr.1 {
             let s = g.idx(ir.0, j);
             let mut span: Option<(usize, usize)> = None;
-            let mut widen = |first: Option<usize>, last: Option<usize>| {
-                if let (Some(a), Some(b)) = (first, last) {
-                    span = Some(span.map_or((a, b), |(x, y)| (x.min(a), y.max(b))));
-                }
-            };
             for (n_field, (field, keep)) in fields.iter().enumerate() {
                 let (old, new) = (&keep[s..s + n], &field[s..s + n]);
+                // Only what lies outside the span found so far can widen it.
                 let differs = |k: &usize| old[*k].to_bits() != new[*k].to_bits();
-                widen((0..n).find(differs), (0..n).rev().find(differs));
+                let (left, right) = outside(span, n);
+                let first = (0..left).find(differs);
+                // With no span yet, a row without a change from the left has none at all.
+                let last = if span.is_none() && first.is_none() { None } else { (right..n).rev().find(differs) };
+                widen(&mut span, first);
+                widen(&mut span, last);
                 if n_field == 2 || n_field == 3 {
                     // Node velocities: at rest means zero.
                     let moving = |k: &usize| new[*k] != 0.0;
-                    widen((0..n).find(moving), (0..n).rev().find(moving));
+                    let (left, right) = outside(span, n);
+                    let first = (0..left).find(moving);
+                    let last = if span.is_none() && first.is_none() { None } else { (right..n).rev().find(moving) };
+                    widen(&mut span, first);
+                    widen(&mut span, last);
                 }
             }
             if let Some((a, b)) = span {

@@ -119,22 +119,36 @@ pub fn par_rows<const N: usize>(g: &Grid, outs: [&mut [f64]; N], ir: Span, jr: S
 
 /// Makes `fresh`, which a kernel has just written over `ir × jr` (spans for the whole
 /// grid, as given to [`par_rows`]), the live array: a swap when the cycle updates the
-/// whole grid; with a window, a copy of the window's part, so that the live array
-/// keeps its values where the cycle does not go (a swap would bring in whatever the
-/// scratch array held there).
+/// whole grid. With a window the live array must keep its values where the cycle does
+/// not go (a swap alone would bring in whatever the scratch array held there): the
+/// window's part is copied in, or, when the window is most of the grid, the arrays
+/// swap and the part outside the window is copied back; the same values either way.
 pub fn commit(g: &Grid, live: &mut Vec<f64>, fresh: &mut Vec<f64>, ir: Span, jr: Span) {
     if g.window.is_none() {
         std::mem::swap(live, fresh);
         return;
     }
     let (ir, jr) = g.clip(ir, jr);
-    if ir.1 < ir.0 {
+    if ir.1 < ir.0 || jr.1 < jr.0 {
         return;
     }
     let n = (ir.1 - ir.0 + 1) as usize;
-    for j in jr.0..=jr.1 {
-        let start = g.idx(ir.0, j);
-        live[start..start + n].copy_from_slice(&fresh[start..start + n]);
+    let inside = n * (jr.1 - jr.0 + 1) as usize;
+    if 2 * inside < live.len() {
+        for j in jr.0..=jr.1 {
+            let start = g.idx(ir.0, j);
+            live[start..start + n].copy_from_slice(&fresh[start..start + n]);
+        }
+        return;
+    }
+    std::mem::swap(live, fresh);
+    let (first, last) = (g.idx(ir.0, jr.0), g.idx(ir.1, jr.1));
+    live[..first].copy_from_slice(&fresh[..first]);
+    live[last + 1..].copy_from_slice(&fresh[last + 1..]);
+    for j in jr.0..jr.1 {
+        // Between the window's part of row j and that of row j + 1.
+        let (a, b) = (g.idx(ir.1, j) + 1, g.idx(ir.0, j + 1));
+        live[a..b].copy_from_slice(&fresh[a..b]);
     }
 }
 

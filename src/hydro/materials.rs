@@ -340,7 +340,7 @@ impl MaterialState {
     }
 
     /// Tension cut-off by void insertion; returns how many cells failed, and the box
-    /// of cells (inclusive (i, j) ranges) that holds them.
+    /// of cells (inclusive (i, j) ranges) that holds those whose state it changed.
     pub fn insert_void(&mut self, g: &Grid) -> (u64, Option<crate::grid::Cells>) {
         use rayon::prelude::*;
         let mut events = 0;
@@ -381,7 +381,9 @@ impl MaterialState {
                 })
                 .collect();
             events += failed.len() as u64;
-            for &(k, _) in &failed {
+            // A cell held at its limit fails again every cycle without changing (the
+            // same density from the same state): only a change counts for the box.
+            for &(k, _) in failed.iter().filter(|(k, [f, r, ..])| f.to_bits() != vf[*k].to_bits() || r.to_bits() != rho[*k].to_bits()) {
                 let (i, j) = ((k % g.stride()) as isize - crate::grid::GHOST as isize, (k / g.stride()) as isize - crate::grid::GHOST as isize);
                 within = Some(within.map_or(((i, i), (j, j)), |((a, b), (c, d))| ((a.min(i), b.max(i)), (c.min(j), d.max(j)))));
             }
