@@ -179,7 +179,7 @@ impl super::Solver {
             Some(w) if w.is_empty() => 0,
             Some(w) => ((w.cells.0.1 - w.cells.0.0 + 1) * (w.cells.1.1 - w.cells.1.0 + 1)) as u64,
         };
-        self.failed_cells = None;
+        self.void_inserted.clear();
         self.activity = Some(act);
     }
 
@@ -192,7 +192,14 @@ impl super::Solver {
         let g = self.state.grid.clone();
         let current = act.current;
         let exact = covered(&g, current.map(|w| Window { cells: w.exact, exact: w.exact }));
-        let mut busy: Option<((isize, isize), (isize, isize))> = self.failed_cells;
+        // Level 1 is the level 0 the cycle began with, but for the cells where void
+        // insertion changed it in place: their values before go back into it.
+        if let Some(m) = self.materials.as_mut() {
+            for &(n, k, vf, rho) in &self.void_inserted {
+                (m.vf1[n][k], m.rho1[n][k]) = (vf, rho);
+            }
+        }
+        let mut busy: Option<((isize, isize), (isize, isize))> = None;
         let mut mark = |(i0, i1): (isize, isize), j: isize| {
             // Index (i, j) of a node is a corner of cells (i − 1 … i, j − 1 … j).
             let (i0, i1, j0, j1) = ((i0 - 1).max(0), i1.min(g.nx as isize - 1), (j - 1).max(0), j.min(g.ny as isize - 1));

@@ -339,12 +339,13 @@ impl MaterialState {
         self.stress.is_some() || self.temperature_for_tracers
     }
 
-    /// Tension cut-off by void insertion; returns how many cells failed, and the box
-    /// of cells (inclusive (i, j) ranges) that holds those whose state it changed.
-    pub fn insert_void(&mut self, g: &Grid) -> (u64, Option<crate::grid::Cells>) {
+    /// Tension cut-off by void insertion; returns how many cells failed, and for each
+    /// failure that changed a cell its material, index and level-0 fraction and
+    /// density before (the level is changed in place).
+    pub fn insert_void(&mut self, g: &Grid) -> (u64, Vec<(usize, usize, f64, f64)>) {
         use rayon::prelude::*;
         let mut events = 0;
-        let mut within: Option<crate::grid::Cells> = None;
+        let mut before = Vec::new();
         let with_t = self.needs_temperature();
         for m in 0..self.count() {
             let fixed = self.min_pressure[m];
@@ -382,11 +383,13 @@ impl MaterialState {
                 .collect();
             events += failed.len() as u64;
             // A cell held at its limit fails again every cycle without changing (the
-            // same density from the same state): only a change counts for the box.
-            for &(k, _) in failed.iter().filter(|(k, [f, r, ..])| f.to_bits() != vf[*k].to_bits() || r.to_bits() != rho[*k].to_bits()) {
-                let (i, j) = ((k % g.stride()) as isize - crate::grid::GHOST as isize, (k / g.stride()) as isize - crate::grid::GHOST as isize);
-                within = Some(within.map_or(((i, i), (j, j)), |((a, b), (c, d))| ((a.min(i), b.max(i)), (c.min(j), d.max(j)))));
-            }
+            // same density from the same state).
+            before.extend(
+                failed
+                    .iter()
+                    .filter(|(k, [f, r, ..])| f.to_bits() != vf[*k].to_bits() || r.to_bits() != rho[*k].to_bits())
+                    .map(|&(k, _)| (m, k, vf[k], rho[k])),
+            );
             for (k, [f, r, pmin, t]) in failed {
                 self.vf0[m][k] = f;
                 self.rho0[m][k] = r;
@@ -397,7 +400,7 @@ impl MaterialState {
             }
         }
         self.void_insertions += events;
-        (events, within)
+        (events, before)
     }
 
     /// Recomputes the cell's partial pressure and sound speed from per-material values.

@@ -435,11 +435,11 @@ pub struct Solver {
     /// not in a checkpoint: a restored run's first cycle updates the whole grid.
     #[serde(skip)]
     activity: Option<activity::Activity>,
-    /// The box of the cells that failed in tension this cycle (stage
-    /// `void_insertion`), which change level 0 in place: stage `activity` counts
-    /// them as changed.
+    /// Where stage `void_insertion` changed level 0 in place this cycle: material,
+    /// cell index, and the fraction and density before, which stage `activity` puts
+    /// into level 1 so that level 1 holds the state the cycle began with.
     #[serde(skip)]
-    failed_cells: Option<crate::grid::Cells>,
+    void_inserted: Vec<(usize, usize, f64, f64)>,
 }
 
 impl Solver {
@@ -479,7 +479,7 @@ impl Solver {
             void_node_mass,
             entered: [0; Stage::NAMES.len()],
             activity: None,
-            failed_cells: None,
+            void_inserted: Vec::new(),
         }
     }
 

@@ -9,8 +9,8 @@ impl super::Solver {
         let t0 = std::time::Instant::now();
         let s = &mut self.state;
         let m = self.materials.as_mut().expect("void insertion runs with per-material state");
-        let (events, within) = m.insert_void(&s.grid);
-        self.failed_cells = within;
+        let (events, before) = m.insert_void(&s.grid);
+        self.void_inserted = before;
         if events > 0 {
             m.cell_pressure(&s.grid, false, &mut s.pressure, &mut s.soundspeed);
             for a in m.vf0.iter_mut().chain(m.rho0.iter_mut()) {
