@@ -39,8 +39,9 @@ pub struct Activity {
     next: Option<Window>,
     /// The window of the cycle running, None: the whole grid.
     current: Option<Window>,
-    /// The carried fields as the cycle began, over its window (whole padded arrays,
-    /// so that indices are those of the fields).
+    /// The one-level carried fields (stress, damage, plastic strain) as the cycle
+    /// began, over its window (whole padded arrays, so that indices are those of the
+    /// fields); the two-level ones are in level 1 after the swap.
     snapshot: Vec<Vec<f64>>,
     /// Cell-updates the cycles so far computed (window cells, ring included), and
     /// those a whole-grid update would have.
