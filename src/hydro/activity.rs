@@ -23,8 +23,10 @@
 use crate::grid::{Grid, Window};
 
 /// Cells by which a quiet cell must be away from one that is not, to be sure to stay
-/// quiet this cycle: more than the cycle's stencils reach (every stage reads at most
-/// three cells or nodes away along each axis, and the cycle has fewer than twenty).
+/// quiet this cycle: more than the cycle's stencils reach along an axis, added over
+/// its stages (±1 cell or node for most, ±3 for a remap sweep along its direction:
+/// about twenty). The busy box of the shipped scenes grows by under half a cell per
+/// cycle; `tests/quiescent.rs` fails with no margin at all.
 pub const REACH: isize = 32;
 
 /// Depth of the ring around `exact` that the cycle also computes, to hold off what
