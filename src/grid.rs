@@ -44,9 +44,9 @@ pub type Cells = ((isize, isize), (isize, isize));
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Window {
     /// Inclusive cell ranges along x and y that the loops cover.
-    pub cells: ((isize, isize), (isize, isize)),
+    pub cells: Cells,
     /// Inclusive cell ranges along x and y whose results are exact.
-    pub exact: ((isize, isize), (isize, isize)),
+    pub exact: Cells,
 }
 
 impl Window {
@@ -141,7 +141,7 @@ impl Grid {
     /// interior, e.g. `(-1, nx)`), moved to the cycle's window if there is one: the
     /// same offsets from the window's edges as from the domain's.
     #[inline]
-    pub fn clip(&self, ir: (isize, isize), jr: (isize, isize)) -> ((isize, isize), (isize, isize)) {
+    pub fn clip(&self, ir: (isize, isize), jr: (isize, isize)) -> Cells {
         match self.window {
             None => (ir, jr),
             Some(w) if w.is_empty() => ((0, -1), (0, -1)),

@@ -20,7 +20,7 @@
 //! then put back as it was when the cycle began (stage `activity`): those cells are
 //! quiet, so that is what an update of the whole grid leaves there.
 
-use crate::grid::{Grid, Window};
+use crate::grid::{Cells, Grid, Window};
 
 /// Cells by which a quiet cell must be away from one that is not, to be sure to stay
 /// quiet this cycle: more than the cycle's stencils reach along an axis, added over
@@ -70,7 +70,7 @@ impl Activity {
 
 /// The part of the padded arrays a window covers: its cells and the nodes around
 /// them, as inclusive ranges.
-fn covered(g: &Grid, w: Option<Window>) -> ((isize, isize), (isize, isize)) {
+fn covered(g: &Grid, w: Option<Window>) -> Cells {
     match w {
         None => ((0, g.nx as isize), (0, g.ny as isize)),
         Some(w) if w.is_empty() => ((0, -1), (0, -1)),
@@ -82,7 +82,7 @@ fn covered(g: &Grid, w: Option<Window>) -> ((isize, isize), (isize, isize)) {
 }
 
 /// Copies `from` into `to` over the inclusive box `(ir, jr)` of the padded layout.
-fn copy_box(g: &Grid, from: &[f64], to: &mut [f64], (ir, jr): ((isize, isize), (isize, isize))) {
+fn copy_box(g: &Grid, from: &[f64], to: &mut [f64], (ir, jr): Cells) {
     if ir.1 < ir.0 || jr.1 < jr.0 {
         return;
     }
@@ -108,7 +108,7 @@ fn outside(span: Option<(usize, usize)>, n: usize) -> (usize, usize) {
 
 /// The parts of the box `all` outside the box `inner` (which it contains): the rows
 /// below and above `inner`, and the two side strips along its rows.
-fn ring(all: ((isize, isize), (isize, isize)), inner: ((isize, isize), (isize, isize))) -> [((isize, isize), (isize, isize)); 4] {
+fn ring(all: Cells, inner: Cells) -> [Cells; 4] {
     let ((a0, a1), (b0, b1)) = all;
     let ((i0, i1), (j0, j1)) = inner;
     if i1 < i0 || j1 < j0 {
@@ -120,7 +120,7 @@ fn ring(all: ((isize, isize), (isize, isize)), inner: ((isize, isize), (isize, i
 
 /// The window around the cells `busy` (inclusive box; None: no cell is busy) on a
 /// grid whose axes are periodic as `periodic` says.
-fn window_around(g: &Grid, busy: Option<((isize, isize), (isize, isize))>, periodic: [bool; 2]) -> Option<Window> {
+fn window_around(g: &Grid, busy: Option<Cells>, periodic: [bool; 2]) -> Option<Window> {
     let n = [g.nx as isize, g.ny as isize];
     let Some(busy) = busy else {
         let empty = ((0, -1), (0, -1));
@@ -202,7 +202,7 @@ impl super::Solver {
                 (m.vf1[n][k], m.rho1[n][k]) = (vf, rho);
             }
         }
-        let mut busy: Option<((isize, isize), (isize, isize))> = None;
+        let mut busy: Option<Cells> = None;
         let mut mark = |(i0, i1): (isize, isize), j: isize| {
             // Index (i, j) of a node is a corner of cells (i − 1 … i, j − 1 … j).
             let (i0, i1, j0, j1) = ((i0 - 1).max(0), i1.min(g.nx as isize - 1), (j - 1).max(0), j.min(g.ny as isize - 1));
@@ -263,7 +263,7 @@ impl super::Solver {
     }
 
     /// The exact part of the running cycle's window (None: the whole grid).
-    pub(super) fn exact_window(&self) -> Option<((isize, isize), (isize, isize))> {
+    pub(super) fn exact_window(&self) -> Option<Cells> {
         self.activity.as_ref().and_then(Activity::current).map(|w| w.exact)
     }
 }

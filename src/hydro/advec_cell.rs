@@ -130,6 +130,7 @@ impl super::Solver {
     /// material f¹, ρ¹, e¹, α¹, ε_v¹, the stress) with their halos, the sweep's mass
     /// fluxes and volumes, and the mass that left through the boundary.
     pub(super) fn stage_advec_cells(&mut self, dir: Direction, first: bool) {
+        let exact = self.exact_window();
         let (s, ws, bc) = (&mut self.state, &mut self.ws, &self.bc);
         let g = &s.grid;
         match self.materials.as_mut() {
@@ -150,8 +151,7 @@ impl super::Solver {
                 }
             }
         }
-        self.mass_outflow +=
-            super::diagnostics::boundary_mass_outflow(g, dir, &ws.mass_flux, self.activity.as_ref().and_then(|a| a.current()).map(|w| w.exact));
+        self.mass_outflow += super::diagnostics::boundary_mass_outflow(g, dir, &ws.mass_flux, exact);
         bc.fill_cells(g, &mut s.density1);
         bc.fill_cells(g, &mut s.energy1);
     }

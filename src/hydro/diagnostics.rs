@@ -5,7 +5,7 @@
 
 use super::Direction;
 use super::kernel::ordered_sum;
-use crate::grid::Grid;
+use crate::grid::{Cells, Grid};
 
 /// Totals at one instant.
 #[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
@@ -64,7 +64,7 @@ fn node_sums(g: &Grid, rho: &[f64], u: &[f64], v: &[f64], ir: (isize, isize), jr
 /// Node kinetic energy (J/m) as [`node_totals`] sums it, over the node box `exact`
 /// only (None: all nodes): the same bits when every node outside it is at rest, since
 /// each of their terms is then +0.
-pub fn node_kinetic_energy(g: &Grid, rho: &[f64], u: &[f64], v: &[f64], exact: Option<((isize, isize), (isize, isize))>) -> f64 {
+pub fn node_kinetic_energy(g: &Grid, rho: &[f64], u: &[f64], v: &[f64], exact: Option<Cells>) -> f64 {
     match exact {
         None => node_totals(g, rho, u, v).2,
         Some(((i0, i1), (j0, j1))) => node_sums(g, rho, u, v, (i0, i1 + 1), (j0, j1 + 1)).2,
@@ -85,7 +85,7 @@ pub fn totals(g: &Grid, rho: &[f64], e: &[f64], u: &[f64], v: &[f64]) -> Totals 
 /// so the interior mass changes by exactly minus this. With `exact` (the cycle's
 /// exact window) only its faces count: the others are quiet and carry +0 or −0, which
 /// leave the sum as it is.
-pub fn boundary_mass_outflow(g: &Grid, dir: Direction, mass_flux: &[f64], exact: Option<((isize, isize), (isize, isize))>) -> f64 {
+pub fn boundary_mass_outflow(g: &Grid, dir: Direction, mass_flux: &[f64], exact: Option<Cells>) -> f64 {
     let (along, across) = match dir {
         Direction::X => (g.nx as isize, g.ny as isize),
         Direction::Y => (g.ny as isize, g.nx as isize),
