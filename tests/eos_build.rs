@@ -403,7 +403,7 @@ fn check_hugoniot(name: &str, file: &str, limit: f64) {
     let mut n = 0;
     for r in rows.iter().filter(|r| !r.initial && r.p <= 40e9) {
         let h = model.hugoniot(r.rho).unwrap_or_else(|| panic!("{name}: no Hugoniot state at {}", r.rho));
-        let d = (h.p - r.p) / r.p;
+        let d = (h.pressure - r.p) / r.p;
         if d.abs() > worst.abs() {
             worst = d;
             worst_row = *r;
@@ -413,10 +413,10 @@ fn check_hugoniot(name: &str, file: &str, limit: f64) {
         if dt.abs() > worst_table.abs() {
             worst_table = dt;
         }
-        worst_t = worst_t.max((h.t - r.t).abs());
+        worst_t = worst_t.max((h.temperature - r.t).abs());
         worst_us = worst_us.max((h.us - r.us).abs() / r.us);
         // the energy jump E − E₀ (the two models' E₀ differ: C_v, see the module docs)
-        let (jump, jump_aneos) = (h.e - model.reference_energy(), r.e - first.e);
+        let (jump, jump_aneos) = (h.energy - model.reference_energy(), r.e - first.e);
         assert!((jump - jump_aneos).abs() < limit * jump_aneos, "{name}: E - E0 at {}: {jump} vs {jump_aneos}", r.rho);
         n += 1;
     }

@@ -90,7 +90,7 @@ fn real_aneos_table_in_two_layouts_gives_identical_runs() {
     let hug = t.principal_hugoniot(3320.0, 270.0, 3e10, 200);
     let h = hug.windows(2).find(|w| w[0].up <= 500.0 && w[1].up > 500.0).expect("Hugoniot brackets 500 m/s");
     let w = (500.0 - h[0].up) / (h[1].up - h[0].up);
-    let p_h = h[0].p + w * (h[1].p - h[0].p);
+    let p_h = h[0].pressure + w * (h[1].pressure - h[0].pressure);
     eprintln!("dunite (ANEOS table) 1 km/s symmetric impact: P = {:.3} GPa, table Hugoniot at u_p = 500 m/s: {:.3} GPa", pm / 1e9, p_h / 1e9);
     assert!((pm - p_h).abs() < 0.03 * p_h);
 }

@@ -834,23 +834,23 @@ fn principal_hugoniot_matches_aneos_listing() {
         );
         let (mut worst_p, mut worst_t, mut worst_us, mut n_cmp) = (0.0f64, 0.0f64, 0.0f64, 0);
         for a in &aneos[1..] {
-            let Some(h) = ours.iter().find(|h| h.rho == a.rho) else {
+            let Some(h) = ours.iter().find(|h| h.density == a.rho) else {
                 println!("  {:>8.1} {:>9.3} (outside the table: T_aneos = {:.0} K)", a.rho, a.p_gpa, a.t);
                 continue;
             };
-            let dp = (h.p * 1e-9 - a.p_gpa) / a.p_gpa;
-            let dt = (h.t - a.t) / a.t;
+            let dp = (h.pressure * 1e-9 - a.p_gpa) / a.p_gpa;
+            let dt = (h.temperature - a.t) / a.t;
             let dus = (h.us * 1e-3 - a.us) / a.us;
             let dup = (h.up * 1e-3 - a.up) / a.up;
-            let de = ((h.e - e0_ours) - (a.e - e0_aneos)) / (a.e - e0_aneos);
+            let de = ((h.energy - e0_ours) - (a.e - e0_aneos)) / (a.e - e0_aneos);
             println!(
                 "  {:>8.1} {:>9.3} {:>9.3} {:>8.2} {:>8.0} {:>8.0} {:>8.2} {:>7.2} {:>7.2} {:>7.2}",
                 a.rho,
                 a.p_gpa,
-                h.p * 1e-9,
+                h.pressure * 1e-9,
                 100.0 * dp,
                 a.t,
-                h.t,
+                h.temperature,
                 100.0 * dt,
                 100.0 * dus,
                 100.0 * dup,

@@ -51,7 +51,7 @@ fn solid_dunite_matches_the_tables_own_hugoniot() {
     let mut worst: f64 = 0.0;
     for tp in &table_pts {
         let p = h.at_up(tp.up).unwrap();
-        for (ours, theirs) in [(p.pressure, tp.p), (p.us, tp.us), (p.density, tp.rho), (p.temperature, tp.t)] {
+        for (ours, theirs) in [(p.pressure, tp.pressure), (p.us, tp.us), (p.density, tp.density), (p.temperature, tp.temperature)] {
             let rel = (ours - theirs).abs() / theirs.abs();
             worst = worst.max(rel);
             assert!(rel < 5e-3, "u_p {} m/s: {ours} vs table {theirs}", tp.up);

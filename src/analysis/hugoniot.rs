@@ -46,30 +46,11 @@
 use crate::eos::{Eos, EquationOfState, library};
 use crate::porosity::{EpsAlpha, EpsAlphaSpec};
 use clap::{Args, ValueEnum};
-use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// One state on a Hugoniot (SI). Serialised (JSON) with exactly the keys `up, us,
-/// pressure, density, distension, temperature`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct HugoniotPoint {
-    /// Particle velocity jump u_p (m/s).
-    pub up: f64,
-    /// Shock velocity U_s relative to the unshocked material (m/s).
-    pub us: f64,
-    /// Bulk pressure P = P_s/α (Pa).
-    pub pressure: f64,
-    /// Bulk density ρ = 1/V (kg/m³); the matrix density is ρ_s = α ρ.
-    pub density: f64,
-    /// Distension α = ρ_s/ρ (1 when non-porous or fully compacted).
-    pub distension: f64,
-    /// Temperature T_s(ρ_s, e) (K).
-    pub temperature: f64,
-    /// Specific internal energy e (J/kg); not in the JSON output.
-    #[serde(skip)]
-    pub energy: f64,
-}
+/// One state on a Hugoniot: the point type of every Hugoniot solver.
+pub use crate::eos::hugoniot::HugoniotPoint;
 
 /// The unshocked state a Hugoniot starts from (SI).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -7,6 +7,7 @@
 
 pub mod build;
 pub mod formats;
+pub mod hugoniot;
 mod ideal_gas;
 mod isentrope;
 pub mod library;

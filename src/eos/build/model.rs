@@ -7,8 +7,8 @@ use std::fmt;
 use super::params::SolidParams;
 use super::special::{debye3, exp_int3, ln_one_minus_exp_neg, x_over_expm1};
 
-/// The principal-Hugoniot state: one type for the model's and the table's Hugoniot.
-pub use crate::eos::table::HugoniotPoint;
+/// The principal-Hugoniot state: one type for every Hugoniot solver.
+pub use crate::eos::hugoniot::HugoniotPoint;
 
 /// Reduced Planck constant (J s), CODATA 2018.
 const HBAR: f64 = 1.054_571_817e-34;
@@ -547,28 +547,18 @@ impl SolidModel {
 
     /// The principal Hugoniot state at density `rho` > ρ₀: the temperature that solves
     /// the Rankine–Hugoniot energy equation E − E₀ = ½(P + P₀)(V₀ − V) from the reference
-    /// state (bisection in ln T between 1e-3 K and 1e9 K). `None` for ρ ≤ ρ₀ or when no
-    /// root is bracketed (beyond the maximum compression 1 + 2/Γ).
+    /// state ([`crate::eos::hugoniot::on_isochore`], bisected in ln T between 1e-3 K and
+    /// 1e9 K). `None` for ρ ≤ ρ₀ or when no root is bracketed (beyond the maximum
+    /// compression 1 + 2/Γ).
     pub fn hugoniot(&self, rho: f64) -> Option<HugoniotPoint> {
         let p = &self.params;
-        if !(rho > p.rho0) {
-            return None;
-        }
-        let (v0, v) = (1.0 / p.rho0, 1.0 / rho);
-        let f = |t: f64| {
+        let from = crate::eos::hugoniot::Unshocked { density: p.rho0, energy: self.e_ref, pressure: p.p0 };
+        let nodes = [1e-3f64.ln(), 1e9f64.ln()];
+        crate::eos::hugoniot::on_isochore(from, rho, &nodes, |ln_t| {
+            let t = ln_t.exp();
             let s = self.state(rho, t);
-            s.e - self.e_ref - 0.5 * (s.p + p.p0) * (v0 - v)
-        };
-        let (lo, hi) = (1e-3f64.ln(), 1e9f64.ln());
-        if !(f(lo.exp()) < 0.0 && f(hi.exp()) > 0.0) {
-            return None;
-        }
-        let (lo, hi) = crate::roots::bisect(lo, hi, 200, |lo, hi| hi - lo < 1e-15, |ln_t| !(f(ln_t.exp()) > 0.0));
-        let t = (0.5 * (lo + hi)).exp();
-        let s = self.state(rho, t);
-        let dp = s.p - p.p0;
-        let dv = v0 - v;
-        Some(HugoniotPoint { rho, t, p: s.p, e: s.e, up: (dp * dv).max(0.0).sqrt(), us: v0 * (dp / dv).max(0.0).sqrt() })
+            (s.p, s.e, t)
+        })
     }
 }
 
@@ -711,12 +701,12 @@ mod tests {
         for m in models() {
             let p = m.params().clone();
             let h = m.hugoniot(1.2 * p.rho0).unwrap();
-            let lhs = h.e - m.reference_energy();
-            let rhs = 0.5 * (h.p + p.p0) * (1.0 / p.rho0 - 1.0 / h.rho);
+            let lhs = h.energy - m.reference_energy();
+            let rhs = 0.5 * (h.pressure + p.p0) * (1.0 / p.rho0 - 1.0 / h.density);
             assert!((lhs - rhs).abs() < 1e-9 * lhs.abs());
             // mass and momentum: ρ₀ U_s = ρ (U_s − u_p), P − P₀ = ρ₀ U_s u_p
-            assert!((p.rho0 * h.us - h.rho * (h.us - h.up)).abs() < 1e-9 * p.rho0 * h.us);
-            assert!((h.p - p.p0 - p.rho0 * h.us * h.up).abs() < 1e-9 * h.p);
+            assert!((p.rho0 * h.us - h.density * (h.us - h.up)).abs() < 1e-9 * p.rho0 * h.us);
+            assert!((h.pressure - p.p0 - p.rho0 * h.us * h.up).abs() < 1e-9 * h.pressure);
             assert!(m.hugoniot(0.9 * p.rho0).is_none());
         }
     }

@@ -2,79 +2,40 @@
 //! point is exact for the table as the solver sees it (`eos info` prints it).
 
 use super::TableEos;
-
-/// One state on a principal Hugoniot from (ρ₀, T₀, P₀). One type for both solvers
-/// of `eos`, this one and the analytic model's (`eos::build`), so that a table can
-/// be compared with the model it was made from point by point.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct HugoniotPoint {
-    /// Density (kg/m³).
-    pub rho: f64,
-    /// Temperature (K).
-    pub t: f64,
-    /// Pressure (Pa).
-    pub p: f64,
-    /// Specific internal energy (J/kg).
-    pub e: f64,
-    /// Shock velocity U_s = V₀ √((P − P₀)/(V₀ − V)) (m/s).
-    pub us: f64,
-    /// Particle velocity u_p = √((P − P₀)(V₀ − V)) (m/s).
-    pub up: f64,
-}
+use crate::eos::hugoniot::{HugoniotPoint, Unshocked, on_isochore};
 
 impl TableEos {
-    /// One Hugoniot point at density `rho` > ρ0 from the initial state (ρ0, E0, P0):
-    /// the lowest-T root of E − E0 − ½(P + P0)(1/ρ0 − 1/ρ) on the interpolated isochore
-    /// (piecewise linear in T, so the root is exact on the bilinear surface).
-    fn hugoniot_at(&self, rho0: f64, e0: f64, p0: f64, rho: f64) -> Option<HugoniotPoint> {
+    /// One Hugoniot point at density `rho` > ρ0 from `from`, on the interpolated
+    /// isochore (linear in T between nodes, so the root, bisected in T, is that of the
+    /// bilinear surface to the last digit); the lowest-T root.
+    fn hugoniot_at(&self, from: Unshocked, rho: f64) -> Option<HugoniotPoint> {
         let d = &self.inner.data;
-        if !(rho > rho0) || rho > d.rho[d.rho.len() - 1] || rho < d.rho[0] {
+        if rho > d.rho[d.rho.len() - 1] || rho < d.rho[0] {
             return None;
         }
         let (k, w, _) = Self::locate(&d.rho, rho);
-        let dv = 1.0 / rho0 - 1.0 / rho;
-        let nt = d.temp.len();
-        let nr = d.rho.len();
-        let n = &self.inner.nodes;
-        let f = |j: usize| {
-            let e = (1.0 - w) * n[j * nr + k].e + w * n[j * nr + k + 1].e;
-            let p = (1.0 - w) * n[j * nr + k].p + w * n[j * nr + k + 1].p;
-            e - e0 - 0.5 * (p + p0) * dv
+        let state = |t: f64| {
+            let (j, wt, _) = Self::locate(&d.temp, t);
+            let (p, e, _) = self.bilinear(k, w, j, wt);
+            (p, e, self.temp_at(j, wt))
         };
-        let mut a = f(0);
-        for j in 0..nt - 1 {
-            let b = f(j + 1);
-            if (a <= 0.0 && b > 0.0) || a == 0.0 {
-                let wt = if a != b { (a / (a - b)).clamp(0.0, 1.0) } else { 0.0 };
-                let (p, e, _) = self.bilinear(k, w, j, wt);
-                let t = self.temp_at(j, wt);
-                let dp = (p - p0).max(0.0);
-                let us = (dp / (rho0 * (1.0 - rho0 / rho))).sqrt();
-                let up = us * (1.0 - rho0 / rho);
-                return Some(HugoniotPoint { rho, t, p, e, us, up });
-            }
-            a = b;
-        }
-        None
+        on_isochore(from, rho, &d.temp, state)
     }
 
     /// Principal Hugoniot from (ρ0, T0) at the given densities. The initial state
     /// (E0, P0) is the table's bilinear value at (ρ0, T0). A density equal to ρ0 gives
     /// the initial point (Us = c_s there, up = 0); densities below ρ0, outside the
     /// table, or whose Hugoniot temperature lies above the T grid are left out (match
-    /// points by `rho`).
+    /// points by `density`).
     pub fn hugoniot(&self, rho0: f64, t0: f64, densities: &[f64]) -> Vec<HugoniotPoint> {
         let d = &self.inner.data;
         let (k, w, _) = Self::locate(&d.rho, rho0);
         let (j, wt, _) = Self::locate(&d.temp, t0);
         let (p0, e0, c0) = self.bilinear(k, w, j, wt);
+        let from = Unshocked { density: rho0, energy: e0, pressure: p0 };
         densities
             .iter()
-            .filter_map(
-                |&rho| {
-                    if rho == rho0 { Some(HugoniotPoint { rho, t: t0, p: p0, e: e0, us: c0, up: 0.0 }) } else { self.hugoniot_at(rho0, e0, p0, rho) }
-                },
-            )
+            .filter_map(|&rho| if rho == rho0 { Some(HugoniotPoint { us: c0, ..from.point(rho, p0, e0, t0) }) } else { self.hugoniot_at(from, rho) })
             .collect()
     }
 
@@ -85,7 +46,8 @@ impl TableEos {
         let (k, w, _) = Self::locate(&d.rho, rho0);
         let (j, wt, _) = Self::locate(&d.temp, t0);
         let (p0, e0, _) = self.bilinear(k, w, j, wt);
-        let ph = |r: f64| self.hugoniot_at(rho0, e0, p0, r).map(|h| h.p);
+        let from = Unshocked { density: rho0, energy: e0, pressure: p0 };
+        let ph = |r: f64| self.hugoniot_at(from, r).map(|h| h.pressure);
         let mut lo = rho0;
         let mut rho_max = None;
         for &r in d.rho.iter().filter(|&&r| r > rho0) {
@@ -123,10 +85,10 @@ mod tests {
         assert_eq!(h.len(), 4);
         let (p0, e0, _) = t.state_rt(2000.0, 300.0);
         for q in &h[1..] {
-            let lhs = q.e - e0;
-            let rhs = 0.5 * (q.p + p0) * (1.0 / 2000.0 - 1.0 / q.rho);
+            let lhs = q.energy - e0;
+            let rhs = 0.5 * (q.pressure + p0) * (1.0 / 2000.0 - 1.0 / q.density);
             assert!((lhs - rhs).abs() < 1e-9 * lhs.abs());
-            assert!((q.p - p0 - 2000.0 * q.us * q.up).abs() < 1e-9 * q.p);
+            assert!((q.pressure - p0 - 2000.0 * q.us * q.up).abs() < 1e-9 * q.pressure);
         }
         assert!(t.info().contains("principal Hugoniot"));
     }

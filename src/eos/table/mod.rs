@@ -33,8 +33,8 @@ use std::sync::Arc;
 
 use super::EquationOfState;
 
+pub use crate::eos::hugoniot::HugoniotPoint;
 pub use data::{EnergyDefect, Locator, Quantity, TableData, TableError, TableErrorKind, no_locator, validate_physics, validate_structure};
-pub use hugoniot::HugoniotPoint;
 use lookup::ClampCounters;
 pub use lookup::{ClampCounts, TableHint, TableState};
 

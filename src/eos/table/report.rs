@@ -98,7 +98,7 @@ impl TableEos {
         let _ = writeln!(s, "principal Hugoniot from (rho_ref, T_ref), P0 = {p0:.4e} Pa, E0 = {e0:.6e} J/kg:");
         let _ = writeln!(s, "  {:>12} {:>10} {:>10} {:>10} {:>10}", "rho kg/m^3", "T K", "P GPa", "up km/s", "Us km/s");
         for h in &hug {
-            let _ = writeln!(s, "  {:>12.2} {:>10.1} {:>10.3} {:>10.4} {:>10.4}", h.rho, h.t, h.p * 1e-9, h.up * 1e-3, h.us * 1e-3);
+            let _ = writeln!(s, "  {:>12.2} {:>10.1} {:>10.3} {:>10.4} {:>10.4}", h.density, h.temperature, h.pressure * 1e-9, h.up * 1e-3, h.us * 1e-3);
         }
         let c = self.clamps();
         let _ = writeln!(s, "clamps so far: {c}");
