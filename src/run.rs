@@ -166,7 +166,8 @@ fn material_fields(s: &Solver) -> Vec<(String, &'static str, Vec<f64>, Option<St
 ///
 /// | attribute | value |
 /// |---|---|
-/// | `impact_velocity` | flyer velocity (m/s) |
+/// | `impact_velocity` | flyer velocity relative to the target (m/s) |
+/// | `frame_velocity` | the target's velocity in the grid's frame before the impact (m/s; `impact.frame`) |
 /// | `cppr`, `cell_size` | cells per mean chondrule radius; Δx (m) |
 /// | `sample_width` | y extent of the layout, its period (m) |
 /// | `matrix_material`, `chondrule_material` | the EOS tables of the matrix and the chondrules (`matrix.material`, `chondrules.material`) |
@@ -190,6 +191,7 @@ fn impact_attrs(scene: &Scene, m: &crate::config::Mesoscale) -> Vec<(String, hdf
     };
     let mut a = vec![
         ("impact_velocity".to_string(), F64(m.velocity)),
+        ("frame_velocity".into(), F64(m.frame_velocity)),
         ("cppr".into(), F64(m.cppr)),
         ("cell_size".into(), F64(m.cell_size)),
         ("sample_width".into(), F64(m.width)),

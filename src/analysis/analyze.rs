@@ -365,23 +365,33 @@ fn select(f: &RunFile, t: &TracerTable) -> Result<Selection, String> {
     Ok(Selection { sample, matrix, chondrule })
 }
 
-/// Displacements (m) of the sample tracers at history sample `k`, y by the nearest
-/// periodic image of period `period`.
-fn displacements(h: &History, t: &TracerTable, idx: &[usize], k: usize, period: f64) -> Result<Vec<f64>, String> {
+/// How an unshocked tracer moves: along x at the frame's velocity (m/s, 0 in the
+/// target's frame), y periodic with `period` (m).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Drift {
+    pub period: f64,
+    pub velocity: f64,
+}
+
+/// Displacements (m) of the sample tracers at history sample `k` from where they
+/// would be unshocked (their start moved with the frame), y by the nearest periodic
+/// image.
+fn displacements(h: &History, t: &TracerTable, idx: &[usize], k: usize, drift: Drift) -> Result<Vec<f64>, String> {
     let (x, y) = (h.sample("x", k)?, h.sample("y", k)?);
+    let (period, shift) = (drift.period, drift.velocity * h.time[k]);
     Ok(idx
         .iter()
         .map(|&n| {
             let dy = y[n] - t.y0[n];
             let dy = dy - period * (dy / period).round();
-            (x[n] - t.x0[n]).hypot(dy)
+            (x[n] - t.x0[n] - shift).hypot(dy)
         })
         .collect())
 }
 
 /// Shocked share of the sample's initial volume at sample `k`.
-fn shocked_share(h: &History, t: &TracerTable, s: &Selection, k: usize, period: f64, threshold: f64) -> Result<f64, String> {
-    let d = displacements(h, t, &s.sample, k, period)?;
+fn shocked_share(h: &History, t: &TracerTable, s: &Selection, k: usize, drift: Drift, threshold: f64) -> Result<f64, String> {
+    let d = displacements(h, t, &s.sample, k, drift)?;
     let total: f64 = s.sample.iter().map(|&n| t.volume0[n]).sum();
     let shocked: f64 = s.sample.iter().zip(&d).filter(|&(_, &d)| d > threshold).map(|(&n, _)| t.volume0[n]).sum();
     Ok(shocked / total)
@@ -390,7 +400,7 @@ fn shocked_share(h: &History, t: &TracerTable, s: &Selection, k: usize, period: 
 /// The history sample of the bulk shock pressure: nearest `shock_time`, or the first
 /// sample whose shocked share reaches `fraction` (bisection: the share grows as
 /// the shock crosses the sample; the last sample if it never does).
-fn shock_sample(h: &History, t: &TracerTable, s: &Selection, o: &Options, period: f64, threshold: f64) -> Result<usize, String> {
+fn shock_sample(h: &History, t: &TracerTable, s: &Selection, o: &Options, drift: Drift, threshold: f64) -> Result<usize, String> {
     if let Some(ts) = o.shock_time {
         let last = *h.time.last().unwrap_or(&0.0);
         if ts > last {
@@ -399,12 +409,12 @@ fn shock_sample(h: &History, t: &TracerTable, s: &Selection, o: &Options, period
         return Ok((0..h.len()).min_by(|&a, &b| (h.time[a] - ts).abs().total_cmp(&(h.time[b] - ts).abs())).unwrap_or(0));
     }
     let (mut lo, mut hi) = (0, h.len() - 1);
-    if shocked_share(h, t, s, hi, period, threshold)? < o.shock_fraction {
+    if shocked_share(h, t, s, hi, drift, threshold)? < o.shock_fraction {
         return Ok(hi);
     }
     while lo < hi {
         let mid = (lo + hi) / 2;
-        if shocked_share(h, t, s, mid, period, threshold)? >= o.shock_fraction {
+        if shocked_share(h, t, s, mid, drift, threshold)? >= o.shock_fraction {
             hi = mid;
         } else {
             lo = mid + 1;
@@ -414,22 +424,24 @@ fn shock_sample(h: &History, t: &TracerTable, s: &Selection, o: &Options, period
 }
 
 /// The sample tracers, those shocked at the last history sample, the displacement
-/// threshold (m) and the period along y (m).
+/// threshold (m) and how unshocked tracers move.
 pub(crate) struct FinalSelection {
     pub s: Selection,
     pub shocked: Vec<usize>,
     pub threshold: f64,
-    pub period: f64,
+    pub drift: Drift,
 }
 
 pub(crate) fn final_selection(f: &RunFile, t: &TracerTable, h: &History, o: &Options) -> Result<FinalSelection, String> {
     let s = select(f, t)?;
     let (xn, yn) = f.grid_nodes()?;
     let (dx, period) = (xn[1] - xn[0], yn[yn.len() - 1] - yn[0]);
+    // Run files from before `impact.frame` are all in the target's frame.
+    let drift = Drift { period, velocity: f.attr_f64("frame_velocity").unwrap_or(0.0) };
     let threshold = o.min_displacement.unwrap_or(dx);
-    let d_end = displacements(h, t, &s.sample, h.len() - 1, period)?;
+    let d_end = displacements(h, t, &s.sample, h.len() - 1, drift)?;
     let shocked = s.sample.iter().zip(&d_end).filter(|&(_, &d)| d > threshold).map(|(&n, _)| n).collect();
-    Ok(FinalSelection { s, shocked, threshold, period })
+    Ok(FinalSelection { s, shocked, threshold, drift })
 }
 
 /// Reduces the run file at `path` (see the module docs for the rules).
@@ -439,7 +451,7 @@ pub fn analyze_file(path: &Path, o: &Options) -> Result<Reduction, String> {
     let facts = scene_facts(&f)?;
     let t = f.tracers()?;
     let h = f.history(t.len())?;
-    let FinalSelection { s, shocked, threshold, period } = final_selection(&f, &t, &h, o)?;
+    let FinalSelection { s, shocked, threshold, drift } = final_selection(&f, &t, &h, o)?;
     let last = h.len() - 1;
 
     let mut nan_values = 0;
@@ -477,9 +489,9 @@ pub fn analyze_file(path: &Path, o: &Options) -> Result<Reduction, String> {
     let (t_cp, t_cp_sd) = stat(over(&is_chondrule, &t.peak_temperature));
 
     // Bulk shock pressure at the shock time.
-    let k_sh = shock_sample(&h, &t, &s, o, period, threshold)?;
+    let k_sh = shock_sample(&h, &t, &s, o, drift, threshold)?;
     let t_sh = h.time[k_sh];
-    let d_sh = displacements(&h, &t, &s.sample, k_sh, period)?;
+    let d_sh = displacements(&h, &t, &s.sample, k_sh, drift)?;
     let p_now = h.sample("pressure", k_sh)?;
     let peak_time = f.read_f64("tracers/peak/time_of_peak_pressure")?;
     let released = |n: usize| peak_time[n] < t_sh && p_now[n] < o.release_fraction * t.peak_pressure[n];
@@ -494,6 +506,7 @@ pub fn analyze_file(path: &Path, o: &Options) -> Result<Reduction, String> {
             let l_f = facts.flyer_thickness;
             let scene = rows::RowScene {
                 sample_x: facts.sample_x,
+                frame_velocity: drift.velocity,
                 threshold: 0.1 * rho_00 * facts.shock_speed * 0.5 * facts.velocity,
                 latest: l_f / facts.shock_speed + l_f / facts.release_speed,
             };

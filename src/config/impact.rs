@@ -50,6 +50,30 @@ fn one_u64() -> u64 {
 pub struct ImpactSpec {
     /// Flyer velocity v_i along +x (m/s).
     pub velocity: f64,
+    /// The frame of the grid: `"target"` (the target at rest, as the paper's runs) or
+    /// `"symmetric"` (flyer at +v_i/2, target at −v_i/2: the impact plane stays near
+    /// x = 0 and both shocks sweep the grid; a check of the frame's effect).
+    #[serde(default)]
+    pub frame: ImpactFrame,
+}
+
+/// `impact.frame`: the velocity added to every plate.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum ImpactFrame {
+    #[default]
+    Target,
+    Symmetric,
+}
+
+impl ImpactFrame {
+    /// The velocity (m/s) added to every plate for an impact at `v`.
+    pub fn velocity(self, v: f64) -> f64 {
+        match self {
+            ImpactFrame::Target => 0.0,
+            ImpactFrame::Symmetric => -0.5 * v,
+        }
+    }
 }
 
 /// The sample plate, whose statistics count.
@@ -280,6 +304,9 @@ pub struct Mesoscale {
     pub cell_size: f64,
     /// Impact velocity (m/s).
     pub velocity: f64,
+    /// Velocity of the target at rest in the grid's frame (m/s; 0 in the target's
+    /// frame, −v/2 in the symmetric one): the flyer moves at v plus it.
+    pub frame_velocity: f64,
     /// Estimated shock speed U and Lagrangian release speed c_L (m/s).
     pub shock_speed: f64,
     pub release_speed: f64,

@@ -13,6 +13,14 @@
 //! sides neither reflect waves nor cut chondrules (which would bias the statistics
 //! near them). x_low and x_high are outflow boundaries.
 //!
+//! # Frame
+//! By default the target is at rest in the grid and the flyer moves at v_i, as in the
+//! paper. With `impact.frame = "symmetric"` every plate moves at −v_i/2 in addition:
+//! the impact plane stays near x = 0, both shocks sweep the grid at about U − v_i/2,
+//! and the outflow boundary at x_high feeds the buffer's last column in as the target
+//! streams out of the way. The physics is the same in any frame; the difference
+//! between the two measures what the grid's frame does to the answer.
+//!
 //! # Derived plate thicknesses
 //! Arrival times are estimated in initial-position (Lagrangian) coordinates X from
 //! the impact plane, with U the shock speed into the unshocked mixture and c_L = c ρ/ρ_00
@@ -246,15 +254,16 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
         }
     };
     let v = spec.impact.velocity;
+    let u_frame = spec.impact.frame.velocity(v);
     let void =
         StateSpec { material: crate::config::VOID.into(), density: None, pressure: None, internal_energy: None, velocity: [0.0, 0.0], radial_velocity: None };
     let y_all = [-width, 2.0 * width];
     let mut regions = vec![
-        RegionSpec { rect: Some(Rect { x: [-l_f, 0.0], y: y_all }), half_plane: None, disk: None, state: state("matrix", v) },
-        RegionSpec { rect: Some(Rect { x: [0.0, x_hi], y: y_all }), half_plane: None, disk: None, state: state("matrix", 0.0) },
+        RegionSpec { rect: Some(Rect { x: [-l_f, 0.0], y: y_all }), half_plane: None, disk: None, state: state("matrix", v + u_frame) },
+        RegionSpec { rect: Some(Rect { x: [0.0, x_hi], y: y_all }), half_plane: None, disk: None, state: state("matrix", u_frame) },
     ];
     for d in &packing.disks {
-        let vel = if d.plate == 0 { v } else { 0.0 };
+        let vel = if d.plate == 0 { v + u_frame } else { u_frame };
         for shift in [-width, 0.0, width] {
             let y = d.centre[1] + shift;
             if y + d.radius < 0.0 || y - d.radius > width {
@@ -287,6 +296,7 @@ pub fn expand(spec: &PlanarImpactSpec, file: &str, base_dir: &std::path::Path) -
         cppr,
         cell_size: dx,
         velocity: v,
+        frame_velocity: u_frame,
         shock_speed: u_s,
         release_speed: c_l,
         end_time,

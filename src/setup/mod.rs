@@ -443,6 +443,14 @@ pub fn describe(scene: &Scene, file: &str) -> String {
 fn describe_mesoscale(o: &mut String, m: &crate::config::Mesoscale, g: &Grid) {
     use std::fmt::Write;
     let _ = writeln!(o, "mesoscale  planar impact at {} m/s along +x, seed {}, tracers \"{}\"", m.velocity, m.seed, m.tracers.method);
+    if m.frame_velocity != 0.0 {
+        let _ = writeln!(
+            o,
+            "frame      the target moves at {} m/s and the flyer at {} m/s in the grid (impact.frame)",
+            m.frame_velocity,
+            m.velocity + m.frame_velocity
+        );
+    }
     for p in &m.plates {
         let n = m.disks.iter().filter(|d| m.plates[d.plate].name == p.name).count();
         let _ = writeln!(

@@ -5,7 +5,8 @@
 //! # Rules
 //! * A snapshot counts while the shock front is inside the sample (the front at the
 //!   largest x whose column-mean pressure reaches the threshold P_thr lies within
-//!   the sample's initial extent, ahead of which nothing has moved yet) and before
+//!   the sample's initial extent, ahead of which nothing has moved yet, moved with
+//!   the frame's velocity in a run in the symmetric frame) and before
 //!   the flyer's rear release can have reached the target (its estimated arrival
 //!   at the impact plane, L_f/U + L_f/c_L). Then nothing in the target has been
 //!   released.
@@ -52,6 +53,8 @@ impl RowPressure {
 pub struct RowScene {
     /// The sample's initial extent along x (m).
     pub sample_x: [f64; 2],
+    /// Velocity of the unshocked target in the grid (m/s; 0 in the target's frame).
+    pub frame_velocity: f64,
     /// Threshold pressure P_thr (Pa).
     pub threshold: f64,
     /// Latest model time a snapshot may have (s).
@@ -60,12 +63,14 @@ pub struct RowScene {
 
 /// One snapshot's region: (bulk pressure, its 1σ, front thickness), or None if the
 /// front is not inside the sample.
-pub fn snapshot_region(p: &[f64], x: &[f64], ny: usize, s: &RowScene) -> Option<(f64, f64, f64)> {
+/// `time` (s) places the unshocked sample in a moving frame.
+pub fn snapshot_region(p: &[f64], x: &[f64], ny: usize, s: &RowScene, time: f64) -> Option<(f64, f64, f64)> {
     let nx = x.len();
     let column = |i: usize| (0..ny).map(|j| p[j * nx + i]).sum::<f64>() / ny as f64;
     let means: Vec<f64> = (0..nx).map(column).collect();
     let front = (0..nx).rev().find(|&i| means[i] >= s.threshold)?;
-    if !(x[front] >= s.sample_x[0] && x[front] <= s.sample_x[1]) {
+    let front_x = x[front] - s.frame_velocity * time;
+    if !(front_x >= s.sample_x[0] && front_x <= s.sample_x[1]) {
         return None;
     }
     let mut back = front;
@@ -90,7 +95,7 @@ pub fn bulk_rows(f: &RunFile, s: &RowScene) -> Result<RowPressure, String> {
             continue;
         }
         let p = f.field(&snap, "pressure")?;
-        if let Some(r) = snapshot_region(&p, &x, y.len(), s) {
+        if let Some(r) = snapshot_region(&p, &x, y.len(), s, time) {
             found.push(r);
         }
     }
@@ -134,8 +139,8 @@ mod tests {
         let col = [4.0e9, 4.0e9, 4.0e9, 3.0e9, 2.0e9, 1.0e9, 0.5e9, 0.0, 0.0, 0.0];
         let ny = 3;
         let p: Vec<f64> = (0..ny).flat_map(|_| col.iter().copied()).collect();
-        let s = RowScene { sample_x: [4e-3, 8e-3], threshold: 0.4e9, latest: 1.0 };
-        let (mean, sd, thick) = snapshot_region(&p, &x, ny, &s).expect("front in the sample");
+        let s = RowScene { sample_x: [4e-3, 8e-3], frame_velocity: 0.0, threshold: 0.4e9, latest: 1.0 };
+        let (mean, sd, thick) = snapshot_region(&p, &x, ny, &s, 0.0).expect("front in the sample");
         let region = &col[0..7];
         let m = region.iter().sum::<f64>() / 7.0;
         assert!((mean - m).abs() < 1e-6 * m);
@@ -145,6 +150,12 @@ mod tests {
         assert!((thick - 3e-3).abs() < 1e-12, "thickness {thick}");
         // A front outside the sample counts for nothing.
         let s = RowScene { sample_x: [7e-3, 8e-3], ..s };
-        assert!(snapshot_region(&p, &x, ny, &s).is_none());
+        assert!(snapshot_region(&p, &x, ny, &s, 0.0).is_none());
+        // In a frame where the unshocked target moves at −1 km/s, after 1.5 µs the
+        // sample that started at 7–8 mm has moved to 5.5–6.5 mm: the front at 6 mm is
+        // inside it.
+        let s = RowScene { frame_velocity: -1000.0, ..s };
+        assert!(snapshot_region(&p, &x, ny, &s, 1.5e-6).is_some());
+        assert!(snapshot_region(&p, &x, ny, &s, 0.0).is_none());
     }
 }
