@@ -121,7 +121,7 @@ fn node_to_cell(s: &Solver, a: &[f64]) -> Vec<f64> {
 
 /// Volume fraction below which a material counts as absent from a cell in the
 /// per-material fields, which hold NaN there (see [`material_fields`]).
-pub const ABSENT_VFRAC: f64 = 1e-6;
+pub const ABSENT_VFRAC: f64 = crate::hydro::materials::ABSENT_FRACTION;
 
 /// Per-material fields of a multi-material run: (name, unit, values, fill) for
 /// volume fraction, density, specific energy, pressure and temperature of each

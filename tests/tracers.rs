@@ -212,7 +212,7 @@ fn reference_scene_tracer_fidelity() {
 /// shock are above it.
 #[test]
 fn cell_records_are_the_cells_pressure_and_temperature() {
-    use mesoshock::hydro::materials::F_EPS;
+    use mesoshock::hydro::materials::{ABSENT_FRACTION, F_EPS};
     for with_q in [false, true] {
         let mut s = solver_with_tracers(CHONDRULES, Motion::Material);
         if let Some(t) = s.tracers.as_mut() {
@@ -225,7 +225,7 @@ fn cell_records_are_the_cells_pressure_and_temperature() {
         let (mut checked, mut above) = (0, 0);
         for n in 0..t.len() {
             let Some(k) = mesoshock::tracers::cell_of(&g, t.x[n], t.y[n]) else { continue };
-            if m.volume_fraction(t.material[n] as usize)[k] <= F_EPS {
+            if m.volume_fraction(t.material[n] as usize)[k] < ABSENT_FRACTION {
                 continue;
             }
             let present: Vec<usize> = (0..m.count()).filter(|&q| m.volume_fraction(q)[k] > F_EPS).collect();
@@ -245,4 +245,43 @@ fn cell_records_are_the_cells_pressure_and_temperature() {
         assert!(checked > t.len() / 2, "{checked} of {} tracers checked", t.len());
         assert!(!with_q || above > 0, "no tracer saw q");
     }
+}
+
+/// A tracer records its material's state only where that material fills at least
+/// `ABSENT_FRACTION` of the cell, the same rule as the per-material output fields: a
+/// sliver's pressure under the mixed-cell closure is not a state of the material. After a
+/// shock has smeared the chondrules' edges, tracers are moved into slivers of their own
+/// material and into cells where it is present, and one more cycle is observed.
+#[test]
+fn tracers_record_nothing_in_slivers_of_their_material() {
+    use mesoshock::hydro::materials::{ABSENT_FRACTION, F_EPS};
+    let mut s = solver_with_tracers(CHONDRULES, Motion::Material);
+    s.run_until(1.0e-6).unwrap();
+    let g = s.state.grid.clone();
+    let chondrule = 1;
+    let fraction = |s: &Solver, k: usize| s.materials.as_ref().unwrap().volume_fraction(chondrule)[k];
+    let cells: Vec<(isize, isize)> = (0..g.nx as isize).flat_map(|i| (0..g.ny as isize).map(move |j| (i, j))).collect();
+    let sliver: Vec<_> = cells.iter().filter(|&&(i, j)| fraction(&s, g.c(i, j)) > F_EPS && fraction(&s, g.c(i, j)) < ABSENT_FRACTION).copied().collect();
+    assert!(!sliver.is_empty(), "no chondrule slivers to test with");
+    let t = s.tracers.as_mut().unwrap();
+    let movers: Vec<usize> = (0..t.len()).filter(|&n| t.material[n] as usize == chondrule).take(sliver.len()).collect();
+    for (&n, &(i, j)) in movers.iter().zip(&sliver) {
+        (t.x[n], t.y[n]) = (g.xc(i), g.yc(j));
+    }
+    s.cycle(1.0, false).unwrap();
+    let (m, t) = (s.materials.as_ref().unwrap(), s.tracers.as_ref().unwrap());
+    let (mut recorded, mut in_slivers) = (0, 0);
+    for n in 0..t.len() {
+        let Some(k) = mesoshock::tracers::cell_of(&g, t.x[n], t.y[n]) else { continue };
+        let f = m.volume_fraction(t.material[n] as usize)[k];
+        if f >= ABSENT_FRACTION {
+            assert!(t.pressure[n].is_finite() && t.temperature[n].is_finite(), "tracer {n} at fraction {f:e}: {}", t.pressure[n]);
+            recorded += 1;
+        } else {
+            assert!(t.pressure[n].is_nan() && t.temperature[n].is_nan(), "tracer {n} at fraction {f:e}: {}", t.pressure[n]);
+            in_slivers += usize::from(f > F_EPS);
+        }
+    }
+    eprintln!("{} sliver cells; {recorded} tracers recorded, {in_slivers} in slivers recorded nothing", sliver.len());
+    assert!(recorded > t.len() / 2 && in_slivers > 0);
 }

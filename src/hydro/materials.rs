@@ -27,6 +27,13 @@ use crate::porosity::EpsAlpha;
 /// Volume fraction below which a material counts as absent.
 pub const F_EPS: f64 = 1e-12;
 
+/// Volume fraction below which a material's own state in a cell is not reported: the
+/// per-material output fields hold NaN there and tracers record nothing. A sliver's
+/// density and pressure under the mixed-cell closure are not a state of the material
+/// (a chondrule sliver can read thousands of GPa), though the sliver itself is kept
+/// and conserved.
+pub const ABSENT_FRACTION: f64 = 1e-6;
+
 /// How mixed cells share a step among their materials (scene keys
 /// `numerics.interface`, `numerics.mixed_cell_closure`, `numerics.mixed_cell_work`).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]

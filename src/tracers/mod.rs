@@ -16,7 +16,7 @@ mod motion;
 pub use motion::{Flow, Motion};
 
 use crate::grid::Grid;
-use crate::hydro::materials::{F_EPS, MaterialState};
+use crate::hydro::materials::{ABSENT_FRACTION, F_EPS, MaterialState};
 use rayon::prelude::*;
 
 /// Which pressure and temperature a tracer records.
@@ -242,7 +242,7 @@ impl Tracers {
                     Motion::Material => flow.by_material_flux_in_cell(g, mats, m, x[n], y[n]),
                 };
                 (x[n], y[n]) = (nx, ny);
-                let Some(k) = cell.map(|(i, j)| g.c(i, j)).filter(|&k| mats.volume_fraction(m)[k] > F_EPS) else {
+                let Some(k) = cell.map(|(i, j)| g.c(i, j)).filter(|&k| mats.volume_fraction(m)[k] >= ABSENT_FRACTION) else {
                     (p[n], t[n], phi[n]) = (f64::NAN, f64::NAN, f64::NAN);
                     continue;
                 };
