@@ -3,6 +3,7 @@
 
 use crate::checkpoint::{self, CheckpointError, Every, PendingOutputs, RunProgress};
 use crate::config::Scene;
+use crate::hydro::materials::ABSENT_FRACTION;
 use crate::hydro::{Solver, Totals};
 use crate::output::hdf5::{Centring, DiagnosticsSeries, FieldData, OutputError, Provenance, RunSummary, RunWriter, Snapshot};
 use crate::output::progress::Progress;
@@ -119,15 +120,11 @@ fn node_to_cell(s: &Solver, a: &[f64]) -> Vec<f64> {
     out
 }
 
-/// Volume fraction below which a material counts as absent from a cell in the
-/// per-material fields, which hold NaN there (see [`material_fields`]).
-pub const ABSENT_VFRAC: f64 = crate::hydro::materials::ABSENT_FRACTION;
-
 /// Per-material fields of a multi-material run: (name, unit, values, fill) for
 /// volume fraction, density, specific energy, pressure and temperature of each
 /// material, and the porosity 1 − 1/α of porous ones. Where the material's volume
-/// fraction is below [`ABSENT_VFRAC`] these hold NaN, which ParaView leaves out of
-/// colour ranges and h5py/numpy users skip with `nanmean`; `fill` says so
+/// fraction is below [`ABSENT_FRACTION`] (the rule tracers follow too) these hold
+/// NaN, which ParaView leaves out of colour ranges and h5py/numpy users skip with `nanmean`; `fill` says so
 /// (`"NaN where vfrac_M < 1e-6"`, the dataset attribute `fill`). A cell-mean
 /// temperature of a mixed cell means nothing, so only per-material temperatures
 /// are written then.
@@ -136,7 +133,7 @@ fn material_fields(s: &Solver) -> Vec<(String, &'static str, Vec<f64>, Option<St
     let g = &s.state.grid;
     let mut out = Vec::new();
     for (n, name) in m.names().iter().enumerate() {
-        let present = |k: usize| m.volume_fraction(n)[k] >= ABSENT_VFRAC;
+        let present = |k: usize| m.volume_fraction(n)[k] >= ABSENT_FRACTION;
         let pick = |f: &dyn Fn(usize) -> f64| -> Vec<f64> {
             let mut v = Vec::with_capacity(g.cells());
             for j in 0..g.ny as isize {
@@ -147,7 +144,7 @@ fn material_fields(s: &Solver) -> Vec<(String, &'static str, Vec<f64>, Option<St
             }
             v
         };
-        let fill = Some(format!("NaN where vfrac_{name} < {ABSENT_VFRAC:e}"));
+        let fill = Some(format!("NaN where vfrac_{name} < {ABSENT_FRACTION:e}"));
         out.push((format!("vfrac_{name}"), "1", g.interior_cells(&m.volume_fraction(n)), None));
         out.push((format!("density_{name}"), "kg/m^3", pick(&|k| m.density(n)[k]), fill.clone()));
         out.push((format!("internal_energy_{name}"), "J/kg", pick(&|k| m.specific_energy(n)[k]), fill.clone()));

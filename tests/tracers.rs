@@ -261,7 +261,8 @@ fn tracers_record_nothing_in_slivers_of_their_material() {
     let chondrule = 1;
     let fraction = |s: &Solver, k: usize| s.materials.as_ref().unwrap().volume_fraction(chondrule)[k];
     let cells: Vec<(isize, isize)> = (0..g.nx as isize).flat_map(|i| (0..g.ny as isize).map(move |j| (i, j))).collect();
-    let sliver: Vec<_> = cells.iter().filter(|&&(i, j)| fraction(&s, g.c(i, j)) > F_EPS && fraction(&s, g.c(i, j)) < ABSENT_FRACTION).copied().collect();
+    let is_sliver = |f: f64| f > F_EPS && f < ABSENT_FRACTION;
+    let sliver: Vec<_> = cells.iter().filter(|&&(i, j)| is_sliver(fraction(&s, g.c(i, j)))).copied().collect();
     assert!(!sliver.is_empty(), "no chondrule slivers to test with");
     let t = s.tracers.as_mut().unwrap();
     let movers: Vec<usize> = (0..t.len()).filter(|&n| t.material[n] as usize == chondrule).take(sliver.len()).collect();
