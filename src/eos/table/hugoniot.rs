@@ -13,9 +13,9 @@ impl TableEos {
         if rho > d.rho[d.rho.len() - 1] || rho < d.rho[0] {
             return None;
         }
-        let (k, w, _) = Self::locate(&d.rho, rho);
+        let (k, w, _) = self.locate_rho(rho);
         let state = |t: f64| {
-            let (j, wt, _) = Self::locate(&d.temp, t);
+            let (j, wt, _) = self.locate_temp(t);
             let (p, e, _) = self.bilinear(k, w, j, wt);
             (p, e, self.temp_at(j, wt))
         };
@@ -28,9 +28,8 @@ impl TableEos {
     /// table, or whose Hugoniot temperature lies above the T grid are left out (match
     /// points by `density`).
     pub fn hugoniot(&self, rho0: f64, t0: f64, densities: &[f64]) -> Vec<HugoniotPoint> {
-        let d = &self.inner.data;
-        let (k, w, _) = Self::locate(&d.rho, rho0);
-        let (j, wt, _) = Self::locate(&d.temp, t0);
+        let (k, w, _) = self.locate_rho(rho0);
+        let (j, wt, _) = self.locate_temp(t0);
         let (p0, e0, c0) = self.bilinear(k, w, j, wt);
         let from = Unshocked { density: rho0, energy: e0, pressure: p0 };
         densities
@@ -43,8 +42,8 @@ impl TableEos {
     /// where the Hugoniot pressure reaches `p_max` (or leaves the table).
     pub fn principal_hugoniot(&self, rho0: f64, t0: f64, p_max: f64, n: usize) -> Vec<HugoniotPoint> {
         let d = &self.inner.data;
-        let (k, w, _) = Self::locate(&d.rho, rho0);
-        let (j, wt, _) = Self::locate(&d.temp, t0);
+        let (k, w, _) = self.locate_rho(rho0);
+        let (j, wt, _) = self.locate_temp(t0);
         let (p0, e0, _) = self.bilinear(k, w, j, wt);
         let from = Unshocked { density: rho0, energy: e0, pressure: p0 };
         let ph = |r: f64| self.hugoniot_at(from, r).map(|h| h.pressure);

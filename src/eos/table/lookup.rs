@@ -64,6 +64,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use super::TableEos;
+use super::index::AxisIndex;
 
 /// Relative distance below (above) the lowest (highest) energy of an isochore that is
 /// taken as rounding of the interpolation, not counted as a clamp.
@@ -180,9 +181,10 @@ impl TableEos {
         Arc::ptr_eq(&self.counters, &other.counters)
     }
 
-    /// Cell and weight in a strictly increasing grid, clamped to its ends.
-    #[inline]
-    pub(super) fn locate(grid: &[f64], x: f64) -> (usize, f64, Clamp) {
+    /// Cell and weight in a strictly increasing grid, clamped to its ends; the cell from
+    /// the axis' precomputed index (the cell a binary search finds, see `index`).
+    #[inline(always)]
+    fn locate(grid: &[f64], index: &AxisIndex, x: f64) -> (usize, f64, Clamp) {
         let n = grid.len();
         if x < grid[0] {
             return (0, 0.0, Clamp::Low);
@@ -190,9 +192,21 @@ impl TableEos {
         if x > grid[n - 1] {
             return (n - 2, 1.0, Clamp::High);
         }
-        let k = grid.partition_point(|&g| g <= x).saturating_sub(1).min(n - 2);
+        let k = index.cell(grid, x);
         let w = if x == grid[k + 1] { 1.0 } else { (x - grid[k]) / (grid[k + 1] - grid[k]) };
         (k, w, Clamp::None)
+    }
+
+    /// [`Self::locate`] on the density axis.
+    #[inline(always)]
+    pub(super) fn locate_rho(&self, rho: f64) -> (usize, f64, Clamp) {
+        Self::locate(&self.inner.data.rho, &self.inner.rho_index, rho)
+    }
+
+    /// [`Self::locate`] on the temperature axis.
+    #[inline(always)]
+    pub(super) fn locate_temp(&self, t: f64) -> (usize, f64, Clamp) {
+        Self::locate(&self.inner.data.temp, &self.inner.temp_index, t)
     }
 
     /// Energy of the isochore interpolated at weight `w` in ρ interval `k`, T node `j`.
@@ -258,6 +272,30 @@ impl TableEos {
         if best_j >= nt - 1 { (nt - 2, 1.0, c) } else { (best_j, 0.0, c) }
     }
 
+    /// [`Self::find_t`], walking from T cell `j0` (a previous lookup's) instead of
+    /// bisecting when `e` lies on the monotone upper part of the isochore. There the
+    /// interpolated E(j) does not decrease (a sum of non-negative multiples of two
+    /// increasing rows), so the cell, the last j in [j_m, n_T − 2] with E(j) ≤ e, is
+    /// the same whichever way it is found, and so is its weight.
+    #[inline]
+    fn find_t_from(&self, k: usize, w: f64, e: f64, j0: usize) -> (usize, f64, Clamp) {
+        let nt = self.inner.data.temp.len();
+        let jm = self.inner.mono_from[k] as usize;
+        if jm + 1 < nt && self.row_e(k, w, jm) <= e && e <= self.row_e(k, w, nt - 1) {
+            let mut j = j0.clamp(jm, nt - 2);
+            while j > jm && self.row_e(k, w, j) > e {
+                j -= 1;
+            }
+            while j + 2 < nt && self.row_e(k, w, j + 1) <= e {
+                j += 1;
+            }
+            let (a, b) = (self.row_e(k, w, j), self.row_e(k, w, j + 1));
+            let wt = if b > a { ((e - a) / (b - a)).clamp(0.0, 1.0) } else { 1.0 };
+            return (j, wt, Clamp::None);
+        }
+        self.find_t(k, w, e)
+    }
+
     #[inline(always)]
     pub(super) fn bilinear(&self, k: usize, w: f64, j: usize, wt: f64) -> (f64, f64, f64) {
         let nr = self.inner.data.rho.len();
@@ -283,8 +321,8 @@ impl TableEos {
         if rho.is_nan() || t.is_nan() {
             return (f64::NAN, f64::NAN, f64::NAN);
         }
-        let (k, w, cr) = Self::locate(&self.inner.data.rho, rho);
-        let (j, wt, ct) = Self::locate(&self.inner.data.temp, t);
+        let (k, w, cr) = self.locate_rho(rho);
+        let (j, wt, ct) = self.locate_temp(t);
         self.count_rho(cr);
         self.count_e(ct);
         self.bilinear(k, w, j, wt)
@@ -296,7 +334,7 @@ impl TableEos {
         if rho.is_nan() || e.is_nan() {
             return TableState { p: f64::NAN, c: f64::NAN, t: f64::NAN };
         }
-        let (k, w, cr) = Self::locate(&self.inner.data.rho, rho);
+        let (k, w, cr) = self.locate_rho(rho);
         let (j, wt, ce) = self.find_t(k, w, e);
         self.count_rho(cr);
         self.count_e(ce);
@@ -331,8 +369,8 @@ impl TableEos {
         if rho.is_nan() || e.is_nan() {
             return TableState { p: f64::NAN, c: f64::NAN, t: f64::NAN };
         }
-        let (k, w, cr) = Self::locate(&d.rho, rho);
-        let (j, wt, ce) = self.find_t(k, w, e);
+        let (k, w, cr) = self.locate_rho(rho);
+        let (j, wt, ce) = self.find_t_from(k, w, e, hint.j as usize);
         self.count_rho(cr);
         self.count_e(ce);
         *hint = TableHint { k: k as u32, j: j as u32 };
@@ -465,6 +503,38 @@ mod tests {
         let p = 0.5 * (d.p[3 * nr + k] + d.p[4 * nr + k]);
         let e3 = t.energy_from_pressure(d.rho[k], p);
         assert!((t.pressure_sound(d.rho[k], e3).0 - p).abs() < 1e-9 * p.abs());
+    }
+
+    #[test]
+    fn any_hint_gives_the_searched_state_to_the_bit() {
+        // A dip on every isochore (E(2) < E(1)) and a zero node in front of both axes,
+        // so that walks from a hint meet the non-monotone part and the index's edge.
+        let mut d = synthetic_with_zero_nodes(14, 12);
+        let nr = d.rho.len();
+        for k in 0..nr {
+            d.e[3 * nr + k] = d.e[2 * nr + k] - 10_000.0;
+        }
+        let t = TableEos::new(d.clone(), "dip").unwrap();
+        let (nt, top) = (d.temp.len(), d.rho[nr - 1]);
+        let mut s = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..50_000 {
+            let rho = 1.1 * top * next();
+            let temp = d.temp[nt - 1] * 1.05 * next();
+            let (_, e, _) = t.state_rt(rho, temp);
+            let e = if next() < 0.05 { e * (1.0 + 1e-15) } else { e };
+            let expected = t.state(rho, e);
+            let mut hint = TableHint { k: (next() * (nr + 2) as f64) as u32, j: (next() * (nt + 2) as f64) as u32 };
+            let got = t.state_with_hint(rho, e, &mut hint);
+            assert!(got == expected || (got.p.is_nan() && expected.p.is_nan()), "rho {rho} e {e}: {got:?} vs {expected:?}");
+            // and once more from the hint the lookup left
+            assert_eq!(t.state_with_hint(rho, e, &mut hint), got);
+        }
     }
 
     /// `synthetic` with a ρ = 0 and a T = 0 node in front.

@@ -25,6 +25,7 @@
 
 mod data;
 mod hugoniot;
+mod index;
 mod lookup;
 mod report;
 
@@ -56,6 +57,9 @@ struct Inner {
     /// Per ρ interval k: lowest T index above which E increases strictly on both
     /// isochores k and k+1.
     mono_from: Vec<u32>,
+    /// Start cells of the searches on the ρ and T axes.
+    rho_index: index::AxisIndex,
+    temp_index: index::AxisIndex,
     defects: Vec<EnergyDefect>,
 }
 
@@ -92,8 +96,9 @@ impl TableEos {
             })
             .collect();
         let mono_from = (0..nr - 1).map(|k| col_mono[k].max(col_mono[k + 1]) as u32).collect();
+        let (rho_index, temp_index) = (index::AxisIndex::new(&data.rho), index::AxisIndex::new(&data.temp));
         Ok(Self {
-            inner: Arc::new(Inner { data, source: source.to_string(), nodes, mono_from, defects }),
+            inner: Arc::new(Inner { data, source: source.to_string(), nodes, mono_from, rho_index, temp_index, defects }),
             counters: Arc::default(),
             c_min: DEFAULT_SOUND_FLOOR,
         })
@@ -158,7 +163,7 @@ impl EquationOfState for TableEos {
         if rho.is_nan() || p.is_nan() {
             return f64::NAN;
         }
-        let (k, w, cr) = Self::locate(&self.inner.data.rho, rho);
+        let (k, w, cr) = self.locate_rho(rho);
         let (j, wt, cp) = self.t_from_pressure(k, w, p);
         self.count_rho(cr);
         self.count_e(cp);

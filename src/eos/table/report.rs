@@ -15,7 +15,7 @@ impl TableEos {
     /// SALEc's `ANEOSInitStateRef` re-derives it). `None` if the isotherm never crosses.
     pub fn consistent_reference_density(&self) -> Option<f64> {
         let d = &self.inner.data;
-        let (j, wt, _) = Self::locate(&d.temp, d.t_ref);
+        let (j, wt, _) = self.locate_temp(d.t_ref);
         let nr = d.rho.len();
         let n = &self.inner.nodes;
         let p_at = |k: usize| (1.0 - wt) * n[j * nr + k].p + wt * n[(j + 1) * nr + k].p;
@@ -61,8 +61,8 @@ impl TableEos {
         let _ = writeln!(s, "  c_s  {clo:.6e} .. {chi:.6e} m/s (lookups floor it at {} m/s)", self.c_min);
         let _ = writeln!(s, "  entropy: {}", if d.s.is_some() { "tabulated" } else { "not tabulated" });
         let _ = writeln!(s, "reference (stated): T = {} K, rho = {} kg/m^3, P = {:e} Pa", d.t_ref, d.rho_ref, d.p_ref);
-        let (k, w, _) = Self::locate(&d.rho, d.rho_ref);
-        let (j, wt, _) = Self::locate(&d.temp, d.t_ref);
+        let (k, w, _) = self.locate_rho(d.rho_ref);
+        let (j, wt, _) = self.locate_temp(d.t_ref);
         let (p0, e0, c0) = self.bilinear(k, w, j, wt);
         let _ = writeln!(s, "  table at that point (bilinear): P = {p0:.6e} Pa, E = {e0:.6e} J/kg, c_s = {c0:.6e} m/s");
         match self.consistent_reference_density() {
