@@ -504,7 +504,7 @@ pub fn run_checkpointed(scene: &Scene, scene_path: &Path, scene_text: &str, opts
                 lp.progress.ke_loss_since += info.remap_ke_loss.unwrap_or(0.0);
                 let at_output = solver.state.time >= t_stop;
                 if diagnose || at_output {
-                    let tot = solver.totals();
+                    let tot = info.totals.unwrap_or_else(|| solver.totals());
                     push_diag(&mut lp.progress.diag, &solver, &tot, lp.progress.ke_loss_since);
                     lp.progress.ke_loss_since = 0.0;
                 }

@@ -389,6 +389,9 @@ pub struct CycleInfo {
     pub limiting_cell: (isize, isize),
     /// Kinetic energy (J/m) the remap removed this cycle, if diagnostics were taken.
     pub remap_ke_loss: Option<f64>,
+    /// The totals of the state the cycle left, if diagnostics were taken (the loss
+    /// above needs them, and the caller need not sum the grid again).
+    pub totals: Option<Totals>,
 }
 
 /// Owns the state and advances it.
@@ -561,8 +564,9 @@ impl Solver {
         }
         self.cycle_seconds += t0.elapsed().as_secs_f64();
         result?;
-        let remap_ke_loss = cx.ke_before.map(|k| k - self.totals().kinetic_energy);
-        Ok(CycleInfo { dt: cx.dt, limiting_cell: cx.limiting_cell, remap_ke_loss })
+        let totals = cx.ke_before.map(|_| self.totals());
+        let remap_ke_loss = cx.ke_before.zip(totals).map(|(k, t)| k - t.kinetic_energy);
+        Ok(CycleInfo { dt: cx.dt, limiting_cell: cx.limiting_cell, remap_ke_loss, totals })
     }
 
     /// Runs one stage of the cycle: the only way into a stage.
