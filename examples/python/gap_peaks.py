@@ -20,17 +20,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from runfile import names  # noqa: E402  (beside this script)
 
 BANDS = [0.0, 0.1, 0.25, 0.5, 1.0, 2.0, 4.0]
-
-
-def names(attr):
-    """A name list attribute: an array of strings, or one comma-joined string."""
-    def text(x):
-        return x.decode() if isinstance(x, (bytes, np.bytes_)) else str(x)
-    if isinstance(attr, (bytes, np.bytes_, str)):
-        return text(attr).split(",")
-    return [text(x) for x in np.asarray(attr).ravel()]
 
 
 def surface_points(f):

@@ -18,15 +18,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-
-
-def names(attr):
-    """A name list attribute: an array of strings, or (older files) one comma-joined string."""
-    def text(x):
-        return x.decode() if isinstance(x, (bytes, np.bytes_)) else str(x)
-    if isinstance(attr, (bytes, np.bytes_, str)):
-        return text(attr).split(",")
-    return [text(x) for x in np.asarray(attr).ravel()]
+from runfile import names  # noqa: E402  (beside this script)
 
 
 def main():

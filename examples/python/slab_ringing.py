@@ -27,18 +27,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from runfile import names  # noqa: E402  (beside this script)
 
 FRONT = 0.5e9  # Pa: a column below this is outside the shocked slab
 MARGIN = 0.5e-3  # m kept clear of each front
-
-
-def names(attr):
-    """A name list attribute: an array of strings, or one comma-joined string."""
-    def text(x):
-        return x.decode() if isinstance(x, (bytes, np.bytes_)) else str(x)
-    if isinstance(attr, (bytes, np.bytes_, str)):
-        return text(attr).split(",")
-    return [text(x) for x in np.asarray(attr).ravel()]
 
 
 def column_means(f):
