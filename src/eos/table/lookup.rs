@@ -245,11 +245,7 @@ impl TableEos {
                 lo = if self.row_e(k, w, mid) <= e { mid } else { lo };
                 size -= half;
             }
-            let hi = lo + 1;
-            let a = self.row_e(k, w, lo);
-            let b = self.row_e(k, w, hi);
-            let wt = if b > a { ((e - a) / (b - a)).clamp(0.0, 1.0) } else { 1.0 };
-            return (lo, wt, Clamp::None);
+            return self.on_monotone_cell(k, w, lo, e);
         }
         // Non-monotone lower part: scan downwards for the highest cell containing e.
         let mut best_j = jm;
@@ -289,11 +285,18 @@ impl TableEos {
             while j + 2 < nt && self.row_e(k, w, j + 1) <= e {
                 j += 1;
             }
-            let (a, b) = (self.row_e(k, w, j), self.row_e(k, w, j + 1));
-            let wt = if b > a { ((e - a) / (b - a)).clamp(0.0, 1.0) } else { 1.0 };
-            return (j, wt, Clamp::None);
+            return self.on_monotone_cell(k, w, j, e);
         }
         self.find_t(k, w, e)
+    }
+
+    /// T cell `j` of the monotone part of the isochore (k, w) that holds `e`, with its
+    /// weight (the cell's upper node where the isochore is flat over it).
+    #[inline(always)]
+    fn on_monotone_cell(&self, k: usize, w: f64, j: usize, e: f64) -> (usize, f64, Clamp) {
+        let (a, b) = (self.row_e(k, w, j), self.row_e(k, w, j + 1));
+        let wt = if b > a { ((e - a) / (b - a)).clamp(0.0, 1.0) } else { 1.0 };
+        (j, wt, Clamp::None)
     }
 
     #[inline(always)]
