@@ -124,8 +124,9 @@ fn node_to_cell(s: &Solver, a: &[f64]) -> Vec<f64> {
 /// volume fraction, density, specific energy, pressure and temperature of each
 /// material, and the porosity 1 − 1/α of porous ones. Where the material's volume
 /// fraction is below [`ABSENT_FRACTION`] (the rule tracers follow too) these hold
-/// NaN, which ParaView leaves out of colour ranges and h5py/numpy users skip with `nanmean`; `fill` says so
-/// (`"NaN where vfrac_M < 1e-6"`, the dataset attribute `fill`). A cell-mean
+/// NaN, which ParaView leaves out of colour ranges and h5py/numpy users skip with
+/// `nanmean`; `fill` says so (`"NaN where vfrac_M < 1e-6"`, the dataset attribute
+/// `fill`). A cell-mean
 /// temperature of a mixed cell means nothing, so only per-material temperatures
 /// are written then.
 fn material_fields(s: &Solver) -> Vec<(String, &'static str, Vec<f64>, Option<String>)> {
