@@ -256,12 +256,13 @@ fn cmd_run(a: RunArgs) -> i32 {
         Ok(r) => {
             let s = &r.summary;
             let line = format!(
-                "{} cycles, t = {:.6e} s, wall {:.2} s, {:.3e} cell-updates/s on {} threads{}, mass change {:.2e}, energy change {:.2e}{}{}",
+                "{} cycles, t = {:.6e} s, wall {:.2} s, {:.3e} cell-updates/s on {} thread{}{}, mass change {:.2e}, energy change {:.2e}{}{}",
                 s.cycles,
                 s.model_time,
                 s.wall_seconds,
                 s.cell_updates_per_second,
                 s.threads,
+                if s.threads == 1 { "" } else { "s" },
                 if s.skipped_share > 0.0 { format!(" ({:.1} % skipped as quiet)", 100.0 * s.skipped_share) } else { String::new() },
                 s.mass_drift,
                 s.energy_drift,
