@@ -165,6 +165,9 @@ fn histograms(t: &TracerTable, sel: &FinalSelection, porosity: &[f64], path: &Pa
     Ok(path.to_path_buf())
 }
 
+/// Least top of the porosity axis of the strips (%).
+const MIN_STRIP_TOP: f64 = 10.0;
+
 /// Final matrix porosity in strips of [`STRIP_CELLS`] cells by starting x, cover and sample.
 fn strips(t: &TracerTable, sel: &FinalSelection, porosity: &[f64], xn: &[f64], path: &Path) -> Result<PathBuf, String> {
     let plates: Vec<usize> = ["cover", "sample"].iter().filter_map(|p| t.plate_index(p)).collect();
@@ -177,8 +180,15 @@ fn strips(t: &TracerTable, sel: &FinalSelection, porosity: &[f64], xn: &[f64], p
     let (xs, mean, sd) = binned(&t.x0, porosity, &t.volume, &idx, &edges);
     let lu = units::pick_for(Quantity::Length, xn);
     let (xs, mean, sd) = (lu.apply_all(&xs), mean.iter().map(|m| 100.0 * m).collect::<Vec<_>>(), sd.iter().map(|s| 100.0 * s).collect::<Vec<_>>());
-    let mut chart =
-        Chart::new(900, 480).title("Final matrix porosity, 5-cell strips").x_label(&lu.label("starting x")).y_label("final matrix porosity (%)").legend(true);
+    // At least 0-10 %: a fully compacted matrix (round-off porosity) reads as zero
+    // instead of being magnified into noise, and a few percent read as they are.
+    let top = mean.iter().zip(&sd).map(|(m, s)| m + s).filter(|v| v.is_finite()).fold(MIN_STRIP_TOP, f64::max);
+    let mut chart = Chart::new(900, 480)
+        .title("Final matrix porosity, 5-cell strips")
+        .x_label(&lu.label("starting x"))
+        .y_label("final matrix porosity (%)")
+        .y_range(0.0, 1.05 * top)
+        .legend(true);
     if let Some(p) = t.plate_index("sample") {
         let x_s = idx.iter().filter(|&&n| t.plate[n] == p).map(|&n| t.x0[n]).fold(f64::INFINITY, f64::min);
         chart.push(Series::rect(lu.apply(x_s), f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY).label("sample").alpha(0.1));
