@@ -184,6 +184,11 @@ pub struct RunArgs {
     /// -o NEW, the old OUT.partial is copied to NEW.partial and left as it was.
     #[arg(long, value_name = "FILE")]
     pub restart: Option<PathBuf>,
+    /// After the summary, print the wall time each kind of stage took since the
+    /// run (or its restart) began, as in CloverLeaf's profile. The run file always
+    /// records it (root attributes stage_names, stage_calls, stage_seconds).
+    #[arg(long)]
+    pub profile: bool,
 }
 
 /// Entry point of the binary; returns the exit code.
@@ -269,6 +274,9 @@ fn cmd_run(a: RunArgs) -> i32 {
                 if s.eos_clamps > 0 { format!(", {} EOS table lookups clamped", s.eos_clamps) } else { String::new() },
                 if s.void_insertions > 0 { format!(", {} tension failures", s.void_insertions) } else { String::new() }
             );
+            if a.profile {
+                eprint!("{}", stage_profile(s));
+            }
             match (&r.failure, r.signal) {
                 (Some(why), _) if r.stopped_as_asked => {
                     if !a.quiet {
@@ -296,6 +304,19 @@ fn cmd_run(a: RunArgs) -> i32 {
             }
         }
     }
+}
+
+/// The table of `--profile`: per kind of stage its calls, seconds and share of the
+/// time in stages, then what the rest of the run's wall time went to.
+fn stage_profile(s: &crate::output::hdf5::RunSummary) -> String {
+    let in_stages: f64 = s.stage_times.iter().map(|t| t.2).sum();
+    let mut out = format!("mesoshock: time per stage since the run (or its restart) began\n  {:<20} {:>10} {:>12} {:>7}\n", "stage", "calls", "seconds", "share");
+    for (name, calls, seconds) in &s.stage_times {
+        let share = if in_stages > 0.0 { 100.0 * seconds / in_stages } else { 0.0 };
+        out.push_str(&format!("  {name:<20} {calls:>10} {seconds:>12.3} {share:>6.1} %\n"));
+    }
+    out.push_str(&format!("  {:<20} {:>10} {:>12.3}\n", "all stages", "", in_stages));
+    out
 }
 
 fn default_output(scene: &Path) -> PathBuf {

@@ -550,6 +550,7 @@ pub fn run_checkpointed(scene: &Scene, scene_path: &Path, scene_text: &str, opts
         threads,
         eos_clamps: lp.progress.eos_clamps + solver_clamps(&solver).saturating_sub(lp.clamps_at_start),
         void_insertions: solver.materials.as_ref().map_or(0, |m| m.void_insertions()),
+        stage_times: solver.stage_times().into_iter().map(|(n, c, t)| (n.to_string(), c, t)).collect(),
     };
     if let Some(t) = &solver.tracers {
         tracer_output::finish(&mut lp.writer, t, failure.is_none())?;

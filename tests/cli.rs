@@ -99,6 +99,44 @@ fn run_writes_a_file_a_second_reader_reads() {
     assert!(mass.iter().all(|x| ((x - mass[0]) / mass[0]).abs() < 1e-12));
 }
 
+/// `--profile` prints the time of every kind of stage the run's list holds, and the
+/// run file records the same calls: each stage entered once per cycle per listing.
+#[test]
+fn profile_lists_every_stage_and_the_file_records_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_path = dir.path().join("sod.h5");
+    let out = bin().arg("run").arg(sod()).args(["--profile", "--threads", "1", "-o"]).arg(&out_path).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    let listed: Vec<String> = err
+        .lines()
+        .find_map(|l| l.strip_prefix("mesoshock: stages: "))
+        .expect("stage list line")
+        .split(" → ")
+        .map(str::to_string)
+        .collect();
+    assert!(err.contains("time per stage"), "{err}");
+    let f = hdf5_reader::Hdf5File::open(&out_path).unwrap();
+    let root = f.root_group().unwrap();
+    let names = root.attribute("stage_names").unwrap().read_strings().unwrap();
+    let calls = root.attribute("stage_calls").unwrap().read_1d::<i64>().unwrap();
+    let seconds = root.attribute("stage_seconds").unwrap().read_1d::<f64>().unwrap();
+    let cycles = root_attribute::<i64>(&f, "cycles");
+    let wall = root_attribute::<f64>(&f, "wall_seconds");
+    let mut distinct = listed.clone();
+    distinct.sort();
+    distinct.dedup();
+    let mut recorded = names.clone();
+    recorded.sort();
+    assert_eq!(recorded, distinct, "recorded stages against the list");
+    for (k, name) in names.iter().enumerate() {
+        let times = listed.iter().filter(|n| *n == name).count() as i64;
+        assert_eq!(calls[k], times * cycles, "stage {name}");
+        assert!(err.lines().any(|l| l.split_whitespace().next() == Some(name.as_str())), "{name} not in the table: {err}");
+    }
+    assert!(seconds.iter().all(|&t| t >= 0.0) && seconds.iter().sum::<f64>() <= wall, "{seconds:?} against wall {wall}");
+}
+
 #[test]
 fn existing_output_is_not_overwritten_without_force() {
     let dir = tempfile::tempdir().unwrap();

@@ -44,6 +44,12 @@ fn entered_as_listed(mut s: Solver, cycles: u64) {
         let times = listed.iter().filter(|n| **n == name).count() as u64;
         assert_eq!(count, times * cycles, "stage {name}: entered {count} times in {cycles} cycles, listed {times} times in {listed:?}");
     }
+    // The profile times exactly the stages that ran, inside the cycles' own time.
+    let timed = s.stage_times();
+    assert!(timed.iter().all(|(name, count, _)| listed.contains(name) && *count > 0), "{timed:?}");
+    assert_eq!(timed.len(), s.stage_entries().filter(|e| e.1 > 0).count());
+    let in_stages: f64 = timed.iter().map(|t| t.2).sum();
+    assert!(in_stages <= s.cycle_seconds, "{in_stages} s in stages, {} s in cycles", s.cycle_seconds);
 }
 
 /// The list each kind of scene runs: only the physics it holds.

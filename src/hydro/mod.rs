@@ -414,6 +414,9 @@ pub struct Solver {
     /// How often each kind of stage ([`Stage::kind`]) has been entered.
     #[serde(skip)]
     entered: [u64; Stage::NAMES.len()],
+    /// Wall time spent in each kind of stage (s), over the same span as `entered`.
+    #[serde(skip)]
+    stage_seconds: [f64; Stage::NAMES.len()],
     /// Wall time spent in equation-of-state evaluations and in whole cycles (s),
     /// for the profile of where a cycle's time goes.
     pub eos_seconds: f64,
@@ -481,6 +484,7 @@ impl Solver {
             first_dt: None,
             void_node_mass,
             entered: [0; Stage::NAMES.len()],
+            stage_seconds: [0.0; Stage::NAMES.len()],
             activity: None,
             void_inserted: Vec::new(),
         }
@@ -569,9 +573,17 @@ impl Solver {
         Ok(CycleInfo { dt: cx.dt, limiting_cell: cx.limiting_cell, remap_ke_loss, totals })
     }
 
-    /// Runs one stage of the cycle: the only way into a stage.
+    /// Runs one stage of the cycle: the only way into a stage. Counts and times it
+    /// (two clock reads per stage, far below a stage's cost on any grid worth timing).
     fn run_stage(&mut self, stage: Stage, cx: &mut CycleContext) -> Result<(), SolverError> {
+        let start = std::time::Instant::now();
+        let result = self.dispatch(stage, cx);
         self.entered[stage.kind()] += 1;
+        self.stage_seconds[stage.kind()] += start.elapsed().as_secs_f64();
+        result
+    }
+
+    fn dispatch(&mut self, stage: Stage, cx: &mut CycleContext) -> Result<(), SolverError> {
         match stage {
             Stage::Window => self.stage_window(),
             Stage::Eos => self.stage_eos(),
@@ -617,6 +629,13 @@ impl Solver {
     /// How often each stage (by name) has been entered since the solver was built.
     pub fn stage_entries(&self) -> impl Iterator<Item = (&'static str, u64)> + '_ {
         Stage::NAMES.iter().copied().zip(self.entered.iter().copied())
+    }
+
+    /// Where the cycles' time went since the solver was built: per kind of stage
+    /// that ran, its name, how often it was entered and its wall time (s), in the
+    /// order of [`Stage::NAMES`].
+    pub fn stage_times(&self) -> Vec<(&'static str, u64, f64)> {
+        (0..Stage::NAMES.len()).filter(|&k| self.entered[k] > 0).map(|k| (Stage::NAMES[k], self.entered[k], self.stage_seconds[k])).collect()
     }
 
     /// Chooses Δt: CFL limit, growth cap, dt_max, and the clip to `t_stop`.

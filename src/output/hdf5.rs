@@ -11,7 +11,10 @@
 //!                               complete (0/1), incomplete_reason (abort only),
 //!                               and at finish/abort the run summary: cycles,
 //!                               wall_seconds, cell_updates_per_second, skipped_share, model_time,
-//!                               mass_drift, energy_drift, momentum_drift[2], threads;
+//!                               mass_drift, energy_drift, momentum_drift[2], threads,
+//!                               stage_names, stage_calls, stage_seconds (the wall
+//!                               time of each kind of stage since the run or its
+//!                               last restart began);
 //!                               planar-impact runs: the scene's derived facts
 //!                               (impact_velocity, cppr, cell_size, plates, plate_x_<name>,
 //!                               ...; listed where they are written, `run::impact_attrs`)
@@ -266,6 +269,9 @@ pub struct RunSummary {
     pub eos_clamps: u64,
     /// Tension failures (void insertions) over the run.
     pub void_insertions: u64,
+    /// Wall time per kind of stage that ran, since the run (or its last restart)
+    /// began: (stage name, times entered, seconds), in the solver's stage order.
+    pub stage_times: Vec<(String, u64, f64)>,
 }
 
 /// Errors of the run-file writers. Every message names the file and what failed.
@@ -809,6 +815,9 @@ fn stage_summary(root: &Group, s: &RunSummary) -> Result<(), hdf5_pure::Error> {
     root.set_attr("momentum_drift", AttrValue::F64Array(s.momentum_drift.to_vec()))?;
     root.set_attr("eos_clamps", AttrValue::I64(to_i64(s.eos_clamps)))?;
     root.set_attr("void_insertions", AttrValue::I64(to_i64(s.void_insertions)))?;
+    root.set_attr("stage_names", AttrValue::VarLenStringArray(s.stage_times.iter().map(|t| t.0.clone()).collect()))?;
+    root.set_attr("stage_calls", AttrValue::I64Array(s.stage_times.iter().map(|t| to_i64(t.1)).collect()))?;
+    root.set_attr("stage_seconds", AttrValue::F64Array(s.stage_times.iter().map(|t| t.2).collect()))?;
     root.set_attr("threads", AttrValue::I64(to_i64(s.threads as u64)))
 }
 
@@ -916,6 +925,7 @@ mod tests {
             threads: 2,
             eos_clamps: 3,
             void_insertions: 0,
+            stage_times: vec![("eos".into(), 100, 0.25), ("tracers".into(), 100, 0.5)],
         }
     }
 
@@ -956,6 +966,9 @@ mod tests {
         assert_eq!(a["mass_drift"], AttrValue::F64(1e-15));
         assert_eq!(a["energy_drift"], AttrValue::F64(-2e-12));
         assert_eq!(a["momentum_drift"], AttrValue::F64Array(vec![3e-14, -4e-14]));
+        assert_eq!(a["stage_names"], AttrValue::VarLenStringArray(vec!["eos".into(), "tracers".into()]));
+        assert_eq!(a["stage_calls"], AttrValue::I64Array(vec![100, 100]));
+        assert_eq!(a["stage_seconds"], AttrValue::F64Array(vec![0.25, 0.5]));
         assert_eq!(attr_str(&a, "config"), "[grid]\nnx = 3\nny = 2\n");
         assert_eq!(attr_str(&a, "mesoshock_version"), "0.1.0");
         assert_eq!(attr_str(&a, "scene_path"), "scene.toml");
