@@ -933,6 +933,20 @@ mod tests {
         a.get(k).and_then(AttrValue::as_str).unwrap_or_else(|| panic!("attr {k}: {:?}", a.get(k))).to_string()
     }
 
+    /// A run still going has no final tracer table: the reader says so, and why.
+    #[test]
+    fn a_run_still_going_is_refused_by_the_tracer_reader_with_the_reason() {
+        let dir = tempfile::tempdir().unwrap();
+        let final_path = dir.path().join("run.h5");
+        let (x, y) = nodes();
+        let mut w = RunWriter::create(&final_path, &prov(), &x, &y, false).unwrap();
+        write_snap(&mut w, 0, &diag_upto(1));
+        let f = crate::output::read::RunFile::open(&dir.path().join("run.h5.partial")).unwrap();
+        assert!(!f.complete());
+        let e = f.tracers().unwrap_err();
+        assert!(e.contains("run.h5.partial") && e.contains("has not ended") && e.contains("--stop-at"), "{e}");
+    }
+
     #[test]
     fn finished_run_reads_back() {
         let dir = tempfile::tempdir().unwrap();

@@ -148,6 +148,15 @@ impl RunFile {
 
     /// The tracer table, final volumes and peaks.
     pub fn tracers(&self) -> Result<TracerTable, String> {
+        if !self.complete() && self.file.dataset("tracers/volume").is_err() {
+            // The final volumes and peaks are written when a run ends, finished or
+            // stopped; a run still going (or killed outright) has only its history.
+            return Err(self.err(
+                "tracers",
+                "the run has not ended (complete = 0 and no final tracer volumes or peaks yet): analyze it when it finishes, or \
+                 stop it with SIGINT/SIGTERM or --stop-at, which writes them",
+            ));
+        }
         let t = TracerTable {
             material: self.read_index("tracers/material")?,
             plate: self.read_index("tracers/plate")?,
