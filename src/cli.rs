@@ -307,10 +307,11 @@ fn cmd_run(a: RunArgs) -> i32 {
 }
 
 /// The table of `--profile`: per kind of stage its calls, seconds and share of the
-/// time in stages, then what the rest of the run's wall time went to.
+/// time in stages, then the time in all stages.
 fn stage_profile(s: &crate::output::hdf5::RunSummary) -> String {
     let in_stages: f64 = s.stage_times.iter().map(|t| t.2).sum();
-    let mut out = format!("mesoshock: time per stage since the run (or its restart) began\n  {:<20} {:>10} {:>12} {:>7}\n", "stage", "calls", "seconds", "share");
+    let mut out =
+        format!("mesoshock: time per stage since the run (or its restart) began\n  {:<20} {:>10} {:>12} {:>7}\n", "stage", "calls", "seconds", "share");
     for (name, calls, seconds) in &s.stage_times {
         let share = if in_stages > 0.0 { 100.0 * seconds / in_stages } else { 0.0 };
         out.push_str(&format!("  {name:<20} {calls:>10} {seconds:>12.3} {share:>6.1} %\n"));

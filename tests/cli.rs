@@ -108,13 +108,8 @@ fn profile_lists_every_stage_and_the_file_records_it() {
     let out = bin().arg("run").arg(sod()).args(["--profile", "--threads", "1", "-o"]).arg(&out_path).output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(0), "{err}");
-    let listed: Vec<String> = err
-        .lines()
-        .find_map(|l| l.strip_prefix("mesoshock: stages: "))
-        .expect("stage list line")
-        .split(" → ")
-        .map(str::to_string)
-        .collect();
+    let listed: Vec<String> =
+        err.lines().find_map(|l| l.strip_prefix("mesoshock: stages: ")).expect("stage list line").split(" → ").map(str::to_string).collect();
     assert!(err.contains("time per stage"), "{err}");
     let f = hdf5_reader::Hdf5File::open(&out_path).unwrap();
     let root = f.root_group().unwrap();
