@@ -184,8 +184,8 @@ pub struct RunArgs {
     /// -o NEW, the old OUT.partial is copied to NEW.partial and left as it was.
     #[arg(long, value_name = "FILE")]
     pub restart: Option<PathBuf>,
-    /// After the summary, print the wall time each kind of stage took since the
-    /// run (or its restart) began, as in CloverLeaf's profile. The run file always
+    /// Before the summary line, print the wall time each kind of stage took since
+    /// the run (or its restart) began, as in CloverLeaf's profile. The run file always
     /// records it (root attributes stage_names, stage_calls, stage_seconds).
     #[arg(long)]
     pub profile: bool,
