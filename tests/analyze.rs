@@ -65,6 +65,12 @@ fn write_synthetic(path: &Path) {
 
 /// The synthetic run file with the given scene text, command line and root facts.
 fn write_synthetic_as(path: &Path, scene: &str, command_line: &str, facts: &[(&str, AttrValue)]) {
+    write_synthetic_run(path, scene, command_line, facts, true);
+}
+
+/// The synthetic run file; a run that has not `ended` is marked incomplete and has
+/// no final tracer volumes or peaks, as a run file is while its run goes on.
+fn write_synthetic_run(path: &Path, scene: &str, command_line: &str, facts: &[(&str, AttrValue)], ended: bool) {
     let n = MATERIAL.len();
     let mut b = FileBuilder::new();
     b.set_attr("config", AttrValue::String(scene.into()));
@@ -73,7 +79,7 @@ fn write_synthetic_as(path: &Path, scene: &str, command_line: &str, facts: &[(&s
     for (name, value) in facts {
         b.set_attr(name, value.clone());
     }
-    b.set_attr("complete", AttrValue::I64(1));
+    b.set_attr("complete", AttrValue::I64(i64::from(ended)));
     b.set_attr("cycles", AttrValue::I64(123));
     b.set_attr("wall_seconds", AttrValue::F64(4.5));
     b.set_attr("model_time", AttrValue::F64(2e-6));
@@ -96,14 +102,17 @@ fn write_synthetic_as(path: &Path, scene: &str, command_line: &str, facts: &[(&s
     t.create_dataset("plate").with_i64_data(&PLATE).with_shape(&[n as u64]);
     let x0: Vec<f64> = (0..n).map(|i| (1.0 + i as f64) * 0.5 * MM).collect();
     let scale = |v: &[f64], s: f64| v.iter().map(|x| x * s).collect::<Vec<_>>();
-    for (name, v) in [("x0", x0.clone()), ("y0", Y0.to_vec()), ("volume0", scale(&V0, 1e-6)), ("volume", scale(&VF, 1e-6)), ("mass", vec![1.0; n])] {
+    for (name, v) in [("x0", x0.clone()), ("y0", Y0.to_vec()), ("volume0", scale(&V0, 1e-6)), ("mass", vec![1.0; n])] {
         f64_ds(&mut t, name, &v, &[n as u64]);
     }
-    let mut peak = t.create_group("peak");
-    f64_ds(&mut peak, "pressure", &PEAK_P, &[n as u64]);
-    f64_ds(&mut peak, "time_of_peak_pressure", &PEAK_P_TIME, &[n as u64]);
-    f64_ds(&mut peak, "temperature", &PEAK_T, &[n as u64]);
-    t.add_group(peak.finish());
+    if ended {
+        f64_ds(&mut t, "volume", &scale(&VF, 1e-6), &[n as u64]);
+        let mut peak = t.create_group("peak");
+        f64_ds(&mut peak, "pressure", &PEAK_P, &[n as u64]);
+        f64_ds(&mut peak, "time_of_peak_pressure", &PEAK_P_TIME, &[n as u64]);
+        f64_ds(&mut peak, "temperature", &PEAK_T, &[n as u64]);
+        t.add_group(peak.finish());
+    }
     let mut h = t.create_group("history");
     f64_ds(&mut h, "time", &[0.0, 1e-6, 2e-6], &[3]);
     let rows = |f: &dyn Fn(usize, usize) -> f64| (0..3).flat_map(|k| (0..n).map(move |i| (k, i))).map(|(k, i)| f(k, i)).collect::<Vec<_>>();
@@ -201,6 +210,32 @@ fn synthetic_file_gives_the_hand_computed_reduction() {
 /// The facts come from the file's root attributes: a scene text that does not parse
 /// and a command line asking for another velocity change nothing, and a file
 /// without the facts is refused with the attribute it lacks.
+/// A run still going: the file has no final tracer table yet. `analyze` reduces what
+/// it can (here no snapshots, so no row figures), reports the tracer figures as
+/// missing and says why, instead of failing.
+#[test]
+fn a_run_that_has_not_ended_gives_its_field_figures_and_says_the_rest_is_missing() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("going.h5.partial");
+    let scene = std::fs::read_to_string("configs/reference.toml").unwrap();
+    write_synthetic_run(&path, &scene, "mesoshock run configs/reference.toml -o going.h5", &scene_facts(), false);
+    let out = Command::new(BIN).arg("analyze").arg(&path).arg("--json").output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("has not ended") && err.contains("going.h5.partial"), "{err}");
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for key in ["P_mp", "P_cp", "T_mf", "phi_mf", "P_sh", "A_mi", "sample_tracers"] {
+        assert!(v[key].is_null(), "{key}: {:?}", v[key]);
+    }
+    close(&v, "v_i", 1500.0);
+    close(&v, "cycles", 123.0);
+    close(&v, "complete", 0.0);
+    close(&v, "row_snapshots", 0.0);
+    let plots = dir.path().join("plots");
+    let out = Command::new(BIN).arg("analyze").arg(&path).arg("--plots").arg(&plots).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}
+
 #[test]
 fn scene_facts_are_read_from_the_run_file_not_re_derived_from_its_scene() {
     let dir = tempfile::tempdir().unwrap();

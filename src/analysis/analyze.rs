@@ -27,6 +27,9 @@
 //!   sample nearest `--shock-time`. A tracer counts as released at t_sh when its
 //!   peak came earlier and its pressure has fallen below `--release-fraction`
 //!   (default 0.1) of that peak.
+//! * **A run that has not ended** (no final tracer table yet): the field figures
+//!   (`P_sh_rows` and the front) from the snapshots written so far, the tracer
+//!   figures NaN.
 
 pub mod plots;
 pub mod rows;
@@ -444,14 +447,41 @@ pub(crate) fn final_selection(f: &RunFile, t: &TracerTable, h: &History, o: &Opt
     Ok(FinalSelection { s, shocked, threshold, drift })
 }
 
-/// Reduces the run file at `path` (see the module docs for the rules).
+/// Reduces the run file at `path` (see the module docs for the rules). A run that
+/// has not ended yet has no final tracer table: its field figures (P_sh_rows and the
+/// front) are reduced, the tracer figures are NaN.
 pub fn analyze_file(path: &Path, o: &Options) -> Result<Reduction, String> {
     o.validate()?;
     let f = RunFile::open(path)?;
     let facts = scene_facts(&f)?;
-    let t = f.tracers()?;
+    let traced = if f.complete() || f.has_final_tracers() { tracer_figures(&f, &f.tracers()?, o)? } else { Vec::new() };
+    let rows = row_figures(&f, &facts)?;
+    let (xc, yc) = f.grid()?;
+    let meta = |k: &str| f.attr_f64(k).unwrap_or(f64::NAN);
+    let value = |key: &'static str| -> f64 {
+        match key {
+            "v_i" => facts.velocity,
+            "P_sh_rows" => rows.mean,
+            "P_sh_rows_band" => rows.band,
+            "P_sh_rows_spread" => rows.time_sd,
+            "front_thickness" => rows.front_thickness,
+            "row_snapshots" => rows.snapshots as f64,
+            "cppr" => facts.cppr,
+            "cells" => (xc.len() * yc.len()) as f64,
+            "cycles" | "wall_seconds" | "seed" | "model_time" => meta(key),
+            "complete" => f64::from(u8::from(f.complete())),
+            _ => traced.iter().find(|(k, _)| *k == key).map_or(f64::NAN, |(_, v)| *v),
+        }
+    };
+    let values = RESULT_KEYS.iter().chain(META_KEYS.iter()).map(|&k| (k, value(k))).collect();
+    Ok(Reduction { file: path.display().to_string(), matrix_material: facts.matrix_material, values })
+}
+
+/// The figures of the tracer table: initial, final and peak means of the shocked
+/// sample tracers, the bulk shock pressure P_sh and the selection counts.
+fn tracer_figures(f: &RunFile, t: &TracerTable, o: &Options) -> Result<Vec<(&'static str, f64)>, String> {
     let h = f.history(t.len())?;
-    let FinalSelection { s, shocked, threshold, drift } = final_selection(&f, &t, &h, o)?;
+    let FinalSelection { s, shocked, threshold, drift } = final_selection(f, t, &h, o)?;
     let last = h.len() - 1;
 
     let mut nan_values = 0;
@@ -489,34 +519,16 @@ pub fn analyze_file(path: &Path, o: &Options) -> Result<Reduction, String> {
     let (t_cp, t_cp_sd) = stat(over(&is_chondrule, &t.peak_temperature));
 
     // Bulk shock pressure at the shock time.
-    let k_sh = shock_sample(&h, &t, &s, o, drift, threshold)?;
+    let k_sh = shock_sample(&h, t, &s, o, drift, threshold)?;
     let t_sh = h.time[k_sh];
-    let d_sh = displacements(&h, &t, &s.sample, k_sh, drift)?;
+    let d_sh = displacements(&h, t, &s.sample, k_sh, drift)?;
     let p_now = h.sample("pressure", k_sh)?;
     let peak_time = f.read_f64("tracers/peak/time_of_peak_pressure")?;
     let released = |n: usize| peak_time[n] < t_sh && p_now[n] < o.release_fraction * t.peak_pressure[n];
     let in_shock: Vec<usize> = s.sample.iter().zip(&d_sh).filter(|&(&n, &d)| d > threshold && !released(n)).map(|(&n, _)| n).collect();
     let (p_sh, p_sh_sd) = stat(in_shock.iter().map(|&n| (p_now[n], t.volume[n])).collect());
 
-    // A file without field snapshots (only tracers) has no row means: NaN, 0 snapshots.
-    let rows = match f.snapshots()?.into_iter().next() {
-        None => rows::RowPressure::NONE,
-        Some(first) => {
-            let rho_00 = rows::mean_over(&f, &first.0, "density", facts.sample_x)?;
-            let l_f = facts.flyer_thickness;
-            let scene = rows::RowScene {
-                sample_x: facts.sample_x,
-                frame_velocity: drift.velocity,
-                threshold: 0.1 * rho_00 * facts.shock_speed * 0.5 * facts.velocity,
-                latest: l_f / facts.shock_speed + l_f / facts.release_speed,
-            };
-            rows::bulk_rows(&f, &scene)?
-        }
-    };
-    let (xc, yc) = f.grid()?;
-    let meta = |k: &str| f.attr_f64(k).unwrap_or(f64::NAN);
-    let values = vec![
-        ("v_i", facts.velocity),
+    Ok(vec![
         ("A_mi", a_mi),
         ("phi_mi", phi_mi),
         ("phi_bi", phi_bi),
@@ -540,28 +552,30 @@ pub fn analyze_file(path: &Path, o: &Options) -> Result<Reduction, String> {
         ("T_cp", t_cp),
         ("T_cp_sd", t_cp_sd),
         ("P_sh_sd", p_sh_sd),
-        ("P_sh_rows", rows.mean),
-        ("P_sh_rows_band", rows.band),
-        ("P_sh_rows_spread", rows.time_sd),
-        ("front_thickness", rows.front_thickness),
-        ("row_snapshots", rows.snapshots as f64),
         ("shock_time", t_sh),
-        ("cppr", facts.cppr),
-        ("cells", (xc.len() * yc.len()) as f64),
-        ("cycles", meta("cycles")),
-        ("wall_seconds", meta("wall_seconds")),
-        ("seed", meta("seed")),
-        ("model_time", meta("model_time")),
-        ("complete", if f.complete() { 1.0 } else { 0.0 }),
         ("sample_tracers", s.sample.len() as f64),
         ("shocked_tracers", shocked.len() as f64),
         ("shock_tracers", in_shock.len() as f64),
         ("min_displacement", threshold),
         ("nan_values", nan_values as f64),
         ("shocked_share", shocked_share_end),
-    ];
-    debug_assert!(values.iter().map(|(k, _)| *k).eq(RESULT_KEYS.iter().chain(META_KEYS.iter()).copied()));
-    Ok(Reduction { file: path.display().to_string(), matrix_material: facts.matrix_material, values })
+    ])
+}
+
+/// The paper's bulk shock pressure from the cell field (`rows`); a file without
+/// field snapshots (only tracers) has none: NaN, 0 snapshots.
+fn row_figures(f: &RunFile, facts: &SceneFacts) -> Result<rows::RowPressure, String> {
+    let Some(first) = f.snapshots()?.into_iter().next() else { return Ok(rows::RowPressure::NONE) };
+    let rho_00 = rows::mean_over(f, &first.0, "density", facts.sample_x)?;
+    let l_f = facts.flyer_thickness;
+    let scene = rows::RowScene {
+        sample_x: facts.sample_x,
+        // Run files from before `impact.frame` are all in the target's frame.
+        frame_velocity: f.attr_f64("frame_velocity").unwrap_or(0.0),
+        threshold: 0.1 * rho_00 * facts.shock_speed * 0.5 * facts.velocity,
+        latest: l_f / facts.shock_speed + l_f / facts.release_speed,
+    };
+    rows::bulk_rows(f, &scene)
 }
 
 /// Runs `mesoshock analyze`; returns the exit code.
@@ -579,7 +593,13 @@ pub fn main(a: AnalyzeArgs) -> i32 {
     for path in &a.files {
         match analyze_file(path, &o) {
             Ok(r) => {
-                if r.get("complete") != Some(1.0) {
+                if r.get("sample_tracers").is_some_and(f64::is_nan) {
+                    eprintln!(
+                        "warning: {}: the run has not ended (complete = 0, no final tracer table yet): the tracer figures are NaN; \
+                         P_sh_rows and the front are from the snapshots written so far",
+                        path.display()
+                    );
+                } else if r.get("complete") != Some(1.0) {
                     eprintln!("warning: {}: the run did not finish (complete = 0); its last sample is not the final state", path.display());
                 }
                 results.push(r);

@@ -146,15 +146,21 @@ impl RunFile {
         Ok((self.read_f64("grid/x_nodes")?, self.read_f64("grid/y_nodes")?))
     }
 
+    /// Whether the file holds the tracers' final volumes and peaks, which a run
+    /// writes when it ends (finished, stopped or failed), not while it runs.
+    pub fn has_final_tracers(&self) -> bool {
+        self.file.dataset("tracers/volume").is_ok()
+    }
+
     /// The tracer table, final volumes and peaks.
     pub fn tracers(&self) -> Result<TracerTable, String> {
-        if !self.complete() && self.file.dataset("tracers/volume").is_err() {
+        if !self.complete() && !self.has_final_tracers() {
             // The final volumes and peaks are written when a run ends, finished or
             // stopped; a run still going (or killed outright) has only its history.
             return Err(self.err(
                 "tracers",
-                "the run has not ended (complete = 0 and no final tracer volumes or peaks yet): analyze it when it finishes, or \
-                 stop it with SIGINT/SIGTERM or --stop-at, which writes them",
+                "the run has not ended (complete = 0 and no final tracer volumes or peaks yet): they are written when it finishes \
+                 or is stopped (SIGINT/SIGTERM, --stop-at)",
             ));
         }
         let t = TracerTable {

@@ -15,6 +15,9 @@
 //!   axes in mm and a colour bar in the field's display unit (or a legend of the
 //!   material colours).
 //!
+//! A run that has not ended has no final tracer table: only its last snapshot's
+//! fields are drawn.
+//!
 //! Lengths are drawn in mm, pressures in GPa, times in µs (or the unit
 //! [`crate::plot::units::pick`] chooses for the range).
 
@@ -36,6 +39,9 @@ pub const HISTOGRAM_PERCENTILES: (f64, f64) = (0.5, 99.5);
 pub fn write_all(path: &Path, o: &Options, dir: &Path) -> Result<Vec<PathBuf>, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let f = RunFile::open(path)?;
+    if !f.complete() && !f.has_final_tracers() {
+        return final_fields(&f, dir);
+    }
     let t = f.tracers()?;
     let h = f.history(t.len())?;
     let sel = final_selection(&f, &t, &h, o)?;
