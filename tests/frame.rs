@@ -80,3 +80,30 @@ fn check_names_the_frame_and_refuses_an_unknown_one() {
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("frame") && err.contains("symmetric"), "{err}");
 }
+
+/// The paper's bulk-pressure figure from the cell field: in a homogeneous matrix,
+/// which does not ring, the columns behind the front hold the jump pressure of its
+/// Hugoniot, in every snapshot drawn; and `analyze --plots` writes the figure.
+#[test]
+fn the_row_profiles_hold_the_jump_pressure_behind_the_front() {
+    let dir = tempfile::tempdir().unwrap();
+    let json = run_matrix(dir.path(), "target");
+    let path = dir.path().join("target.h5");
+    let f = mesoshock::output::read::RunFile::open(&path).unwrap();
+    let profiles = mesoshock::analysis::analyze::plots::row_profiles(&f).unwrap();
+    let counted = json["row_snapshots"].as_f64().unwrap() as usize;
+    assert_eq!(profiles.len(), counted.min(3), "{counted} snapshots counted");
+    let p_h = 1.740e9; // `mesoshock hugoniot --material dunite --porosity 0.7 --up 1000`
+    for (t, mean, sd) in &profiles {
+        let mut behind: Vec<f64> = mean.iter().copied().filter(|&m| m > 0.5 * p_h).collect();
+        assert!(behind.len() >= 10, "t = {t}: {} shocked columns", behind.len());
+        behind.sort_by(f64::total_cmp);
+        let median = behind[behind.len() / 2];
+        assert!((median / p_h - 1.0).abs() < 0.05, "t = {t}: median column pressure {median}");
+        assert!(sd.iter().all(|&s| s >= 0.0 && s.is_finite()));
+    }
+    let plots = dir.path().join("plots");
+    let (code, _, err) = mesoshock(&["analyze", path.to_str().unwrap(), "--plots", plots.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(&std::fs::read(plots.join("pressure_rows.png")).unwrap()[..8], b"\x89PNG\r\n\x1a\n");
+}

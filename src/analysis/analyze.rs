@@ -565,17 +565,30 @@ fn tracer_figures(f: &RunFile, t: &TracerTable, o: &Options) -> Result<Vec<(&'st
 /// The paper's bulk shock pressure from the cell field (`rows`); a file without
 /// field snapshots (only tracers) has none: NaN, 0 snapshots.
 fn row_figures(f: &RunFile, facts: &SceneFacts) -> Result<rows::RowPressure, String> {
-    let Some(first) = f.snapshots()?.into_iter().next() else { return Ok(rows::RowPressure::NONE) };
+    match row_scene(f, facts)? {
+        None => Ok(rows::RowPressure::NONE),
+        Some(scene) => rows::bulk_rows(f, &scene),
+    }
+}
+
+/// What the cell-field reduction needs of the run at `f`; None without snapshots.
+fn row_scene(f: &RunFile, facts: &SceneFacts) -> Result<Option<rows::RowScene>, String> {
+    let Some(first) = f.snapshots()?.into_iter().next() else { return Ok(None) };
     let rho_00 = rows::mean_over(f, &first.0, "density", facts.sample_x)?;
     let l_f = facts.flyer_thickness;
-    let scene = rows::RowScene {
+    Ok(Some(rows::RowScene {
         sample_x: facts.sample_x,
         // Run files from before `impact.frame` are all in the target's frame.
         frame_velocity: f.attr_f64("frame_velocity").unwrap_or(0.0),
         threshold: 0.1 * rho_00 * facts.shock_speed * 0.5 * facts.velocity,
         latest: l_f / facts.shock_speed + l_f / facts.release_speed,
-    };
-    rows::bulk_rows(f, &scene)
+    }))
+}
+
+/// The cell-field reduction's scene of the run file at `path` (None without
+/// snapshots), for the plots.
+pub(crate) fn row_scene_of(f: &RunFile) -> Result<Option<rows::RowScene>, String> {
+    row_scene(f, &scene_facts(f)?)
 }
 
 /// Runs `mesoshock analyze`; returns the exit code.

@@ -9,14 +9,18 @@
 //!   three quarters and all of the time to the shock time t_sh, then the end),
 //!   from the tracer histories: in each column of cells, the mean over the tracers
 //!   in it weighted by their initial volumes, with its 1σ band (population).
+//! * `pressure_rows.png`: the paper's bulk-pressure figure, from the cell field:
+//!   in up to three of the snapshots that count for `P_sh_rows` (the front inside
+//!   the sample, before the flyer's release), the mean cell pressure of each column
+//!   of cells with the 1σ band of its cells.
 //! * `porosity_strips.png`: final matrix porosity in strips 5 cells wide by the
 //!   tracers' starting x, through cover and sample, mean ± 1σ weighted by final volume.
 //! * `final_<field>.png`, `final_materials.png`: the last snapshot's fields, with
 //!   axes in mm and a colour bar in the field's display unit (or a legend of the
 //!   material colours).
 //!
-//! A run that has not ended has no final tracer table: only its last snapshot's
-//! fields are drawn.
+//! A run that has not ended has no final tracer table: only `pressure_rows.png` and
+//! its last snapshot's fields are drawn.
 //!
 //! Lengths are drawn in mm, pressures in GPa, times in µs (or the unit
 //! [`crate::plot::units::pick`] chooses for the range).
@@ -40,7 +44,9 @@ pub fn write_all(path: &Path, o: &Options, dir: &Path) -> Result<Vec<PathBuf>, S
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     let f = RunFile::open(path)?;
     if !f.complete() && !f.has_final_tracers() {
-        return final_fields(&f, dir);
+        let mut written: Vec<PathBuf> = pressure_rows(&f, &dir.join("pressure_rows.png"))?.into_iter().collect();
+        written.extend(final_fields(&f, dir)?);
+        return Ok(written);
     }
     let t = f.tracers()?;
     let h = f.history(t.len())?;
@@ -72,9 +78,58 @@ pub fn write_all(path: &Path, o: &Options, dir: &Path) -> Result<Vec<PathBuf>, S
     }
     chart.save_png(&p)?;
     written.push(p);
+    written.extend(pressure_rows(&f, &dir.join("pressure_rows.png"))?);
     written.push(strips(&t, &sel, &porosity, &xn, &dir.join("porosity_strips.png"))?);
     written.extend(final_fields(&f, dir)?);
     Ok(written)
+}
+
+/// How many counted snapshots `pressure_rows.png` shows at most (the paper: three).
+const ROW_PROFILES: usize = 3;
+
+/// Column means of the cell pressure with their 1σ bands in up to [`ROW_PROFILES`]
+/// snapshots spread over those that count for `P_sh_rows`: (time, column means,
+/// column 1σ), in Pa. Empty without such snapshots.
+pub fn row_profiles(f: &RunFile) -> Result<Vec<(f64, Vec<f64>, Vec<f64>)>, String> {
+    let Some(scene) = super::row_scene_of(f)? else { return Ok(Vec::new()) };
+    let counted = super::rows::counted(f, &scene)?;
+    let (x, y) = f.grid()?;
+    // The first, the last and evenly between.
+    let (n, m) = (counted.len(), ROW_PROFILES.min(counted.len()));
+    Ok((0..m)
+        .map(|k| if m == 1 { 0 } else { k * (n - 1) / (m - 1) })
+        .map(|k| {
+            let (_, time, p, _) = &counted[k];
+            let (m, s) = super::rows::column_means(p, x.len(), y.len());
+            (*time, m, s)
+        })
+        .collect())
+}
+
+/// `pressure_rows.png` (module docs); None when no snapshot counts.
+fn pressure_rows(f: &RunFile, path: &Path) -> Result<Option<PathBuf>, String> {
+    let profiles = row_profiles(f)?;
+    let Some(last) = profiles.last() else { return Ok(None) };
+    let (xn, _) = f.grid_nodes()?;
+    let (xc, _) = f.grid()?;
+    let lu = units::pick_for(Quantity::Length, &xn);
+    let pu = units::pick(Quantity::Pressure, profiles.iter().map(|(_, m, s)| units::magnitude(m).max(units::magnitude(s))).fold(0.0, f64::max));
+    let tu = units::pick(Quantity::Time, last.0);
+    let mut chart = Chart::new(900, 520)
+        .title("Column-mean cell pressure while the front crosses the sample")
+        .x_label(&lu.label("x"))
+        .y_label(&pu.label("pressure"))
+        .legend(true);
+    let xs = lu.apply_all(&xc);
+    for (i, (time, mean, sd)) in profiles.iter().enumerate() {
+        let lo: Vec<f64> = mean.iter().zip(sd).map(|(m, s)| pu.apply(m - s)).collect();
+        let hi: Vec<f64> = mean.iter().zip(sd).map(|(m, s)| pu.apply(m + s)).collect();
+        let c = PALETTE[i % PALETTE.len()];
+        chart.push(Series::band(&xs, &lo, &hi).colour(c));
+        chart.push(Series::line(&xs, &pu.apply_all(mean)).colour(c).label(&format!("t = {:.3} {}", tu.apply(*time), tu.symbol)));
+    }
+    chart.save_png(path)?;
+    Ok(Some(path.to_path_buf()))
 }
 
 /// Volume-weighted mean and population σ of `q` over the tracers `idx`, binned by

@@ -66,8 +66,7 @@ pub struct RowScene {
 /// `time` (s) places the unshocked sample in a moving frame.
 pub fn snapshot_region(p: &[f64], x: &[f64], ny: usize, s: &RowScene, time: f64) -> Option<(f64, f64, f64)> {
     let nx = x.len();
-    let column = |i: usize| (0..ny).map(|j| p[j * nx + i]).sum::<f64>() / ny as f64;
-    let means: Vec<f64> = (0..nx).map(column).collect();
+    let means: Vec<f64> = (0..nx).map(|i| column_mean(p, nx, ny, i)).collect();
     let front = (0..nx).rev().find(|&i| means[i] >= s.threshold)?;
     let front_x = x[front] - s.frame_velocity * time;
     if !(front_x >= s.sample_x[0] && front_x <= s.sample_x[1]) {
@@ -86,8 +85,9 @@ pub fn snapshot_region(p: &[f64], x: &[f64], ny: usize, s: &RowScene, time: f64)
     Some((mean, sd, thickness))
 }
 
-/// The bulk shock pressure of the run file `f` from its field snapshots (module docs).
-pub fn bulk_rows(f: &RunFile, s: &RowScene) -> Result<RowPressure, String> {
+/// The snapshots that count for the bulk shock pressure (module docs): name, time,
+/// pressure field and its region (bulk pressure, 1σ, front thickness).
+pub fn counted(f: &RunFile, s: &RowScene) -> Result<Vec<(String, f64, Vec<f64>, (f64, f64, f64))>, String> {
     let (x, y) = f.grid()?;
     let mut found = Vec::new();
     for (snap, time) in f.snapshots()? {
@@ -96,9 +96,32 @@ pub fn bulk_rows(f: &RunFile, s: &RowScene) -> Result<RowPressure, String> {
         }
         let p = f.field(&snap, "pressure")?;
         if let Some(r) = snapshot_region(&p, &x, y.len(), s, time) {
-            found.push(r);
+            found.push((snap, time, p, r));
         }
     }
+    Ok(found)
+}
+
+/// Per column of cells, the mean over y of the field `p` (ny × nx, row-major) and
+/// the population 1σ of its cells.
+pub fn column_means(p: &[f64], nx: usize, ny: usize) -> (Vec<f64>, Vec<f64>) {
+    (0..nx)
+        .map(|i| {
+            let m = column_mean(p, nx, ny, i);
+            let var = (0..ny).map(|j| (p[j * nx + i] - m).powi(2)).sum::<f64>() / ny as f64;
+            (m, var.sqrt())
+        })
+        .unzip()
+}
+
+/// Mean over y of column `i` of the field `p` (ny × nx, row-major).
+fn column_mean(p: &[f64], nx: usize, ny: usize, i: usize) -> f64 {
+    (0..ny).map(|j| p[j * nx + i]).sum::<f64>() / ny as f64
+}
+
+/// The bulk shock pressure of the run file `f` from its field snapshots (module docs).
+pub fn bulk_rows(f: &RunFile, s: &RowScene) -> Result<RowPressure, String> {
+    let found: Vec<(f64, f64, f64)> = counted(f, s)?.into_iter().map(|c| c.3).collect();
     if found.is_empty() {
         return Ok(RowPressure::NONE);
     }
