@@ -64,19 +64,8 @@ pub fn write_all(path: &Path, o: &Options, dir: &Path) -> Result<Vec<PathBuf>, S
         let (x, pr) = (h.sample("x", k)?, h.sample("pressure", k)?);
         profiles.push((h.time[k], binned(&x, &pr, &t.volume0, &(0..t.len()).collect::<Vec<_>>(), &xn)));
     }
-    let lu = units::pick_for(Quantity::Length, &xn);
-    let pu = units::pick(Quantity::Pressure, profiles.iter().map(|(_, (_, m, s))| units::magnitude(m).max(units::magnitude(s))).fold(0.0, f64::max));
-    let tu = units::pick(Quantity::Time, h.time[last]);
-    let mut chart = Chart::new(900, 520).title("Pressure along the shock direction").x_label(&lu.label("x")).y_label(&pu.label("pressure")).legend(true);
-    for (i, (time, (xs, mean, sd))) in profiles.iter().enumerate() {
-        let lo: Vec<f64> = mean.iter().zip(sd).map(|(m, s)| pu.apply(m - s)).collect();
-        let hi: Vec<f64> = mean.iter().zip(sd).map(|(m, s)| pu.apply(m + s)).collect();
-        let xs = lu.apply_all(xs);
-        let c = PALETTE[i % PALETTE.len()];
-        chart.push(Series::band(&xs, &lo, &hi).colour(c));
-        chart.push(Series::line(&xs, &pu.apply_all(mean)).colour(c).label(&format!("t = {:.3} {}", tu.apply(*time), tu.symbol)));
-    }
-    chart.save_png(&p)?;
+    let lines: Vec<_> = profiles.iter().map(|(time, (xs, mean, sd))| (*time, &xs[..], &mean[..], &sd[..])).collect();
+    profile_chart("Pressure along the shock direction", &xn, h.time[last], &lines).save_png(&p)?;
     written.push(p);
     written.extend(pressure_rows(&f, &dir.join("pressure_rows.png"))?);
     written.push(strips(&t, &sel, &porosity, &xn, &dir.join("porosity_strips.png"))?);
@@ -112,24 +101,27 @@ fn pressure_rows(f: &RunFile, path: &Path) -> Result<Option<PathBuf>, String> {
     let Some(last) = profiles.last() else { return Ok(None) };
     let (xn, _) = f.grid_nodes()?;
     let (xc, _) = f.grid()?;
-    let lu = units::pick_for(Quantity::Length, &xn);
-    let pu = units::pick(Quantity::Pressure, profiles.iter().map(|(_, m, s)| units::magnitude(m).max(units::magnitude(s))).fold(0.0, f64::max));
-    let tu = units::pick(Quantity::Time, last.0);
-    let mut chart = Chart::new(900, 520)
-        .title("Column-mean cell pressure while the front crosses the sample")
-        .x_label(&lu.label("x"))
-        .y_label(&pu.label("pressure"))
-        .legend(true);
-    let xs = lu.apply_all(&xc);
-    for (i, (time, mean, sd)) in profiles.iter().enumerate() {
-        let lo: Vec<f64> = mean.iter().zip(sd).map(|(m, s)| pu.apply(m - s)).collect();
-        let hi: Vec<f64> = mean.iter().zip(sd).map(|(m, s)| pu.apply(m + s)).collect();
+    let lines: Vec<_> = profiles.iter().map(|(time, mean, sd)| (*time, &xc[..], &mean[..], &sd[..])).collect();
+    profile_chart("Column-mean cell pressure while the front crosses the sample", &xn, last.0, &lines).save_png(path)?;
+    Ok(Some(path.to_path_buf()))
+}
+
+/// Pressure against x, one line with its ±1σ band per profile (time, x, mean, 1σ;
+/// SI), in the length unit of the grid nodes `xn` and the time unit of `t_ref`.
+fn profile_chart(title: &str, xn: &[f64], t_ref: f64, profiles: &[(f64, &[f64], &[f64], &[f64])]) -> Chart {
+    let lu = units::pick_for(Quantity::Length, xn);
+    let pu = units::pick(Quantity::Pressure, profiles.iter().map(|(_, _, m, s)| units::magnitude(m).max(units::magnitude(s))).fold(0.0, f64::max));
+    let tu = units::pick(Quantity::Time, t_ref);
+    let mut chart = Chart::new(900, 520).title(title).x_label(&lu.label("x")).y_label(&pu.label("pressure")).legend(true);
+    for (i, (time, xs, mean, sd)) in profiles.iter().enumerate() {
+        let lo: Vec<f64> = mean.iter().zip(*sd).map(|(m, s)| pu.apply(m - s)).collect();
+        let hi: Vec<f64> = mean.iter().zip(*sd).map(|(m, s)| pu.apply(m + s)).collect();
+        let xs = lu.apply_all(xs);
         let c = PALETTE[i % PALETTE.len()];
         chart.push(Series::band(&xs, &lo, &hi).colour(c));
         chart.push(Series::line(&xs, &pu.apply_all(mean)).colour(c).label(&format!("t = {:.3} {}", tu.apply(*time), tu.symbol)));
     }
-    chart.save_png(path)?;
-    Ok(Some(path.to_path_buf()))
+    chart
 }
 
 /// Volume-weighted mean and population σ of `q` over the tracers `idx`, binned by
