@@ -33,7 +33,7 @@ use std::path::{Path, PathBuf};
 /// First bytes of every checkpoint file.
 pub const MAGIC: &[u8; 8] = b"MSHCKPT\n";
 /// Layout version of the header and body; bumped on any incompatible change.
-pub const FORMAT_VERSION: u32 = 4;
+pub const FORMAT_VERSION: u32 = 5;
 /// Largest header accepted when reading (the real one is about 100 bytes).
 const MAX_HEADER: usize = 1 << 16;
 

@@ -29,10 +29,12 @@ fn hugoniot_symmetric(v: f64, phi: f64, alpha_x: f64) -> (f64, f64, f64, f64, f6
 /// on the grid, so only the front moves through it (in the frame of a symmetric
 /// impact the flyer's shock would stand almost still on the grid, with all of the
 /// flyer streaming through it).
-fn porous_column(up: f64, phi: f64, alpha_x: f64, strength: bool) -> String {
+fn porous_column(up: f64, phi: f64, alpha_x: f64, strength: bool, numerics: &str) -> String {
     let st = if strength { "strength = { preset = \"matrix\" }" } else { "" };
     format!(
         r#"
+[numerics]
+{numerics}
 [grid]
 cells = [800, 2]
 size = [0.008, 2e-5]
@@ -72,8 +74,8 @@ struct Shocked {
 
 /// Runs the column at piston speed `up`; `us_guess` (the Hugoniot's U_s) only sets
 /// when to measure: the front has run 3 and 5 mm.
-fn measure(up: f64, phi: f64, alpha_x: f64, strength: bool, us_guess: f64) -> Shocked {
-    let mut s = solver(&porous_column(up, phi, alpha_x, strength), &[]);
+fn measure(up: f64, phi: f64, alpha_x: f64, strength: bool, us_guess: f64, numerics: &str) -> Shocked {
+    let mut s = solver(&porous_column(up, phi, alpha_x, strength, numerics), &[]);
     let g = s.state.grid.clone();
     let alpha0 = 1.0 / (1.0 - phi);
     let far = g.c(g.nx as isize - 5, 0);
@@ -115,13 +117,13 @@ fn measure(up: f64, phi: f64, alpha_x: f64, strength: bool, us_guess: f64) -> Sh
 /// One row of the comparison: simulated against `mesoshock hugoniot` at impact speed
 /// `v` (u_p = v/2). Returns the worst relative difference of u_p, U_s, P, α, e − e₀
 /// and T, and the porosity difference; prints the row with the strength run beside.
-fn compare_row(v: f64, phi: f64, ax: f64, with_strength: bool) -> (f64, f64) {
+fn compare_row(v: f64, phi: f64, ax: f64, with_strength: bool, numerics: &str) -> (f64, f64) {
     let (up_h, us_h, p_h, rho_h, a_h, t_h) = hugoniot_symmetric(v, phi, ax);
-    let sim = measure(up_h, phi, ax, false, us_h);
+    let sim = measure(up_h, phi, ax, false, us_h, numerics);
     // Hugoniot energy jump e − e₀ = ½ (P + P₀)(1/ρ00 − 1/ρ): all of it, the crushing
     // of the pores included, comes from the P dV work of the energy equation.
     let heat_h = 0.5 * (p_h + sim.p0) * (1.0 / sim.rho00 - 1.0 / rho_h);
-    let st = with_strength.then(|| measure(up_h, phi, ax, true, us_h));
+    let st = with_strength.then(|| measure(up_h, phi, ax, true, us_h, numerics));
     let (phi_s, phi_h) = (1.0 - 1.0 / sim.alpha, 1.0 - 1.0 / a_h);
     let strength = st.map_or(String::from("-"), |t| format!("{:.3} GPa, {:.3}, {:.0} K", t.pressure / 1e9, 1.0 - 1.0 / t.alpha, t.temperature));
     eprintln!(
@@ -150,6 +152,8 @@ const ROW_HEADER: &str =
 fn porous_shocks_match_the_porous_hugoniot() {
     let (mut worst, mut worst_phi) = (0.0f64, 0.0f64);
     eprintln!("{ROW_HEADER}");
+    // PNUMERICS="compaction_strain = 'cell'" runs the matrix with those scene keys.
+    let numerics = std::env::var("PNUMERICS").unwrap_or_default();
     let only: Option<Vec<f64>> = std::env::var("PCASE").ok().map(|s| s.split(',').map(|x| x.parse().unwrap()).collect());
     for &phi in &[0.5, 0.7] {
         for &ax in &[1.0, 1.06] {
@@ -157,7 +161,7 @@ fn porous_shocks_match_the_porous_hugoniot() {
                 if only.as_ref().is_some_and(|o| (o[0], o[1], o[2]) != (v, phi, ax)) {
                     continue;
                 }
-                let (w, wp) = compare_row(v, phi, ax, true);
+                let (w, wp) = compare_row(v, phi, ax, true, &numerics);
                 worst = worst.max(w);
                 worst_phi = worst_phi.max(wp);
             }
@@ -173,9 +177,99 @@ fn porous_shocks_match_the_porous_hugoniot() {
 fn porous_shocks_match_the_porous_hugoniot_three_cases() {
     eprintln!("{ROW_HEADER}");
     for (v, phi, ax) in [(750.0, 0.7, 1.06), (2000.0, 0.5, 1.0), (3000.0, 0.7, 1.06)] {
-        let (w, wp) = compare_row(v, phi, ax, false);
+        let (w, wp) = compare_row(v, phi, ax, false, "");
         assert!(w < 0.03 && wp < 0.02, "v {v}, φ0 {phi}, α_x {ax}: worst relative difference {w}, porosity {wp}");
     }
+}
+
+/// A per-cell compaction strain and the pressure and motion gates (docs/physics.md
+/// §3.10) leave a single material's steady porous shock on its Hugoniot, within the
+/// same tolerances. (The step along the local slope does not: §3.10.)
+#[test]
+fn porous_shocks_with_a_cell_strain_and_gates_match_the_porous_hugoniot() {
+    eprintln!("{ROW_HEADER}");
+    let options = "compaction_strain = \"cell\"\ncompaction_gates = true";
+    for (v, phi, ax) in [(750.0, 0.7, 1.06), (2000.0, 0.5, 1.0), (3000.0, 0.7, 1.06)] {
+        let (w, wp) = compare_row(v, phi, ax, false, options);
+        assert!(w < 0.03 && wp < 0.02, "v {v}, φ0 {phi}, α_x {ax}: worst relative difference {w}, porosity {wp}");
+    }
+}
+
+/// The per-cell compaction strain on one mixed cell (docs/physics.md §3.10): a porous
+/// matrix beside a solid grain at equal volumetric strain. The cell's strain takes
+/// the matter's volume change less the volume-fraction mean of the solids' thermal
+/// expansion; the matrix compacts only while that shared strain lies beyond ε*(α);
+/// with the gates, a cell at rest or under tension does not compact, though its
+/// strain accumulates.
+#[test]
+fn a_two_material_cell_shares_one_compaction_strain() {
+    use mesoshock::config::EosSpec;
+    use mesoshock::grid::Grid;
+    use mesoshock::hydro::compaction::{CompactionHistory, GateFields};
+    use mesoshock::hydro::materials::{MaterialState, MixedCellModel};
+    use mesoshock::porosity::{EpsAlpha, EpsAlphaSpec};
+    let g = Grid { nx: 1, ny: 1, dx: 1e-3, dy: 1e-3, x0: 0.0, y0: 0.0, window: None };
+    let eos = setup::eos(&EosSpec::Table { table: "dunite".into() }, std::path::Path::new("."));
+    let ea = EpsAlpha::try_from(EpsAlphaSpec { porosity: 0.7, eps_e: -1e-5, kappa: 0.98, alpha_x: 1.0, chi: 1.0 }).unwrap();
+    let (theta_m, theta_c) = (2.0e-7, 1.0e-7);
+    let build = |gates: bool| {
+        let mut m = MaterialState::new(&g, vec!["matrix".into(), "grain".into()], vec![eos.clone(), eos.clone()], vec![None, None], MixedCellModel::default());
+        m.set_porous(&g, 0, ea, theta_m);
+        m.set_compaction_history(&g, CompactionHistory { cell_strain: true, local_slope: true, gates });
+        m.set_thermal_expansion(1, theta_c);
+        m
+    };
+    let k = g.c(0, 0);
+    let (f_m, f_c) = (0.6, 0.4);
+    // One step of the Lagrangian phase: both materials at the volumetric strain `d`,
+    // heated by `de` (matrix) and `de / 10` (grain).
+    let step = |m: &mut MaterialState, d: f64, de: f64, open: bool| {
+        let (rho_m, rho_c) = (m.density(0)[k], m.density(1)[k]);
+        let (e_m, e_c) = (m.specific_energy(0)[k], m.specific_energy(1)[k]);
+        let l1 = m.level1_mut();
+        (l1.vf[0][k], l1.rho[0][k], l1.e[0][k]) = (f_m, rho_m * (-d).exp(), e_m + de);
+        (l1.vf[1][k], l1.rho[1][k], l1.e[1][k]) = (f_c, rho_c * (-d).exp(), e_c + 0.1 * de);
+        let n = g.len();
+        let (p, u) = (vec![if open { 1e9 } else { -1e6 }; n], vec![if open { 10.0 } else { 0.0 }; n]);
+        m.compaction_with_history(&g, Some(GateFields { pressure: &p, xvel: &u, yvel: &u }));
+        m.reset();
+        (m.distension_field(0)[k], m.cell_compaction_strain()[k])
+    };
+    let init = |m: &mut MaterialState| {
+        let l0 = m.level0_mut();
+        (l0.vf[0][k], l0.rho[0][k], l0.e[0][k]) = (f_m, 3320.0 * 0.3, 1e4);
+        (l0.vf[1][k], l0.rho[1][k], l0.e[1][k]) = (f_c, 3320.0, 1e4);
+    };
+    let mut m = build(false);
+    init(&mut m);
+    // Loading: the shared strain is ln(V1/V0) less Σ f θ Δe; α follows the curve of it.
+    let (d, de) = (-0.02, 5e3);
+    let mut eps = 0.0;
+    for _ in 0..20 {
+        let (a, e) = step(&mut m, d, de, true);
+        eps += d - (f_m * theta_m * de + f_c * theta_c * 0.1 * de);
+        assert!((e - eps).abs() < 1e-12, "cell strain {e} vs {eps}");
+        assert!((a - ea.alpha_of_strain(eps)).abs() < 1e-9 * a, "α {a} vs the curve of the cell strain {}", ea.alpha_of_strain(eps));
+    }
+    let loaded = m.distension_field(0)[k];
+    // Unloading by 0.1, then reloading by 0.1 at no heating: the strain comes back,
+    // α does not move; past it the matrix compacts again.
+    for d in [0.05, 0.05, -0.05, -0.05] {
+        let (a, _) = step(&mut m, d, 0.0, true);
+        assert!((a - loaded).abs() < 1e-12 * loaded, "no compaction below the previous strain: {a} vs {loaded}");
+    }
+    let (a, e) = step(&mut m, -0.05, 0.0, true);
+    assert!(a < loaded && (a - ea.alpha_of_strain(e)).abs() < 1e-9 * a);
+    // Gates: at rest or in tension the strain accumulates but α stays.
+    let mut m = build(true);
+    init(&mut m);
+    let (a, e) = step(&mut m, -0.1, 0.0, false);
+    assert_eq!(a, ea.alpha0, "a gated cell does not compact");
+    assert!((e + 0.1).abs() < 1e-12, "its strain accumulates: {e}");
+    // Opened, it compacts from its present α along the local slope, not to the curve.
+    let (a, e) = step(&mut m, -0.05, 0.0, true);
+    assert!((a - ea.alpha0 * (0.98 * -0.05f64).exp()).abs() < 1e-12 * a, "α {a}");
+    assert!(a > ea.alpha_of_strain(e) + 0.1, "it stays on the less compacted side of the curve");
 }
 
 /// Analytic master curve of docs/physics.md §3.2 for χ = 1 (α_e = α0), written out

@@ -295,6 +295,22 @@ pub struct Numerics {
     /// heating of shocked pores stiffens the material instead).
     #[serde(default = "yes")]
     pub compaction_thermal_strain: bool,
+    /// The volumetric strain that carries the ε–α compaction history:
+    /// `"material"` (one per porous material, the default) or `"cell"` (one per
+    /// cell, shared by all materials and remapped mass-weighted over them, as in
+    /// iSALE and SALEc-2D; docs/physics.md §3.10).
+    #[serde(default)]
+    pub compaction_strain: CompactionStrain,
+    /// How a state on the less compacted side of the ε–α curve (made by the remap's
+    /// mixing) compacts: `"curve"` (it returns to the curve at its next
+    /// compression, the default) or `"local_slope"` (from its present distension
+    /// along the local slope, as iSALE's explicit step does; docs/physics.md §3.10).
+    #[serde(default)]
+    pub compaction_step: CompactionStep,
+    /// Compact only where the cell's pressure is positive and the cell moves
+    /// (faster than 10⁻⁴ m/s), as SALEc-2D does (docs/physics.md §3.10).
+    #[serde(default)]
+    pub compaction_gates: bool,
     /// Sound speed of the linear artificial viscosity where materials have
     /// strength: `"bulk"` (the EOS sound speed, as SALEc-2D; the default) or
     /// `"longitudinal"` (that of the time step, c² + 4G/3ρ). q spreads the
@@ -317,6 +333,24 @@ pub enum ViscositySoundSpeed {
     Longitudinal,
     #[default]
     Bulk,
+}
+
+/// `numerics.compaction_strain` (see [`Numerics::compaction_strain`]).
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum CompactionStrain {
+    #[default]
+    Material,
+    Cell,
+}
+
+/// `numerics.compaction_step` (see [`Numerics::compaction_step`]).
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum CompactionStep {
+    #[default]
+    Curve,
+    LocalSlope,
 }
 
 /// `numerics.mixed_cell_work` (see [`Numerics::mixed_cell_work`]).
@@ -355,6 +389,9 @@ impl Default for Numerics {
             mixed_cell_closure: MixedCellClosure::EqualStrain,
             mixed_cell_work: MixedCellWork::Material,
             compaction_thermal_strain: true,
+            compaction_strain: CompactionStrain::Material,
+            compaction_step: CompactionStep::Curve,
+            compaction_gates: false,
             viscosity_sound_speed: ViscositySoundSpeed::Bulk,
             skip_quiescent: true,
         }

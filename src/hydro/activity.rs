@@ -153,6 +153,9 @@ impl super::Solver {
             for (a, b) in [(&mut m.vf0, &m.vf1), (&mut m.rho0, &m.rho1), (&mut m.e0, &m.e1), (&mut m.alpha0, &m.alpha1), (&mut m.epsv0, &m.epsv1)] {
                 out.extend(a.iter_mut().zip(b.iter()).filter(|(a, _)| !a.is_empty()).map(|(a, b)| (a, Some(b))));
             }
+            if !m.cell_strain0.is_empty() {
+                out.push((&mut m.cell_strain0, Some(&m.cell_strain1)));
+            }
             if let Some(t) = m.stress.as_mut() {
                 out.extend(t.fields_mut().into_iter().map(|f| (f, None)));
             }

@@ -136,12 +136,17 @@ impl super::Solver {
         match self.materials.as_mut() {
             None => advec_cell(g, dir, first, &mut s.density1, &mut s.energy1, ws),
             Some(m) => {
+                m.cell_strain_before_sweep(g, dir);
                 super::advec_materials::advec_materials(g, dir, first, m, ws, &mut s.density1, &mut s.energy1);
                 for a in m.vf1.iter_mut().chain(m.rho1.iter_mut()).chain(m.e1.iter_mut()) {
                     bc.fill_cells(g, a);
                 }
                 for a in m.alpha1.iter_mut().chain(m.epsv1.iter_mut()).filter(|a| !a.is_empty()) {
                     bc.fill_cells(g, a);
+                }
+                if !m.cell_strain1.is_empty() {
+                    m.advect_cell_strain(g, dir, &ws.pre_vol, &ws.post_vol, &s.density1);
+                    bc.fill_cells(g, &mut m.cell_strain1);
                 }
                 if let Some(t) = m.stress.as_mut() {
                     t.advect(g, dir.offset(g), &ws.mass_flux, &s.density1, &ws.post_vol);

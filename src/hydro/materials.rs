@@ -62,6 +62,8 @@ impl Default for MixedCellModel {
 pub struct PorosityModels {
     pub(super) models: Vec<Option<EpsAlpha>>,
     pub(super) thermal_expansion: Vec<f64>,
+    /// How the compaction history is carried (`hydro::compaction`).
+    pub(super) history: super::compaction::CompactionHistory,
 }
 
 /// Working arrays of the remap, rebuilt every sweep: nothing here carries physics
@@ -120,6 +122,12 @@ pub struct MaterialState {
     /// materials at both levels, the history variable of the ε–α model.
     pub(super) epsv0: Vec<Vec<f64>>,
     pub(super) epsv1: Vec<Vec<f64>>,
+    /// The per-cell compaction strain shared by all materials at both levels, when
+    /// the compaction history carries one (`hydro::compaction`); else empty.
+    pub(super) cell_strain0: Vec<f64>,
+    pub(super) cell_strain1: Vec<f64>,
+    /// The remap's working arrays for the cell strain (`hydro::compaction`).
+    pub(super) cell_scratch: [Vec<f64>; 2],
     /// Tension events (void insertions) so far.
     pub(super) void_insertions: u64,
     pub(super) closure: MixedCellModel,
@@ -160,9 +168,12 @@ impl MaterialState {
             alpha1: vec![Vec::new(); m],
             epsv0: vec![Vec::new(); m],
             epsv1: vec![Vec::new(); m],
+            cell_strain0: Vec::new(),
+            cell_strain1: Vec::new(),
+            cell_scratch: [Vec::new(), Vec::new()],
             void_insertions: 0,
             closure,
-            porosity: PorosityModels { models: vec![None; m], thermal_expansion: vec![0.0; m] },
+            porosity: PorosityModels { models: vec![None; m], thermal_expansion: vec![0.0; m], history: Default::default() },
             stress: None,
             scratch: Scratch {
                 tmp: [vec![0.0; g.len()], vec![0.0; g.len()], vec![0.0; g.len()], vec![0.0; g.len()], vec![0.0; g.len()]],
@@ -283,7 +294,9 @@ impl MaterialState {
             .map(|v| f(v))
             .sum::<usize>();
         let planes = self.scratch.planes.iter().map(|p| p.capacity() * std::mem::size_of::<super::interface::HalfPlane>()).sum::<usize>();
-        per_material + planes + f(&self.scratch.tmp) + self.scratch.mixed.capacity() + self.stress.as_ref().map_or(0, |s| s.memory_bytes())
+        let cell_strain =
+            [&self.cell_strain0, &self.cell_strain1, &self.cell_scratch[0], &self.cell_scratch[1]].iter().map(|a| a.capacity() * 8).sum::<usize>();
+        per_material + planes + cell_strain + f(&self.scratch.tmp) + self.scratch.mixed.capacity() + self.stress.as_ref().map_or(0, |s| s.memory_bytes())
     }
 
     /// Makes material `m` porous with the ε–α model; α starts at α0, ε_v at 0.
@@ -622,6 +635,7 @@ impl MaterialState {
     pub fn reset(&mut self) {
         std::mem::swap(&mut self.alpha0, &mut self.alpha1);
         std::mem::swap(&mut self.epsv0, &mut self.epsv1);
+        std::mem::swap(&mut self.cell_strain0, &mut self.cell_strain1);
         std::mem::swap(&mut self.vf0, &mut self.vf1);
         std::mem::swap(&mut self.rho0, &mut self.rho1);
         std::mem::swap(&mut self.e0, &mut self.e1);

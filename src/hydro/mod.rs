@@ -19,7 +19,7 @@ mod activity;
 mod advec_cell;
 mod advec_materials;
 mod advec_mom;
-mod compaction;
+pub mod compaction;
 pub mod diagnostics;
 mod eos_update;
 mod flux_calc;
@@ -459,7 +459,7 @@ impl Solver {
             for a in m.vf0.iter_mut().chain(m.rho0.iter_mut()).chain(m.e0.iter_mut()) {
                 bc.fill_cells(&g, a);
             }
-            for a in m.alpha0.iter_mut().chain(m.epsv0.iter_mut()).filter(|a| !a.is_empty()) {
+            for a in m.alpha0.iter_mut().chain(m.epsv0.iter_mut()).chain(std::iter::once(&mut m.cell_strain0)).filter(|a| !a.is_empty()) {
                 bc.fill_cells(&g, a);
             }
         }

@@ -364,6 +364,20 @@ impl EpsAlpha {
     /// curve, α_new = α(ε_v + Δε_v), at its next compression: the curve is the
     /// envelope of loading states.
     pub fn update(&self, alpha: f64, eps_v: f64, d_eps: f64) -> f64 {
+        self.step(alpha, eps_v, d_eps, false)
+    }
+
+    /// As [`EpsAlpha::update`], except for a point on the less compacted side of the
+    /// curve (α above α(ε_v)): it compacts from its present α along the local plastic
+    /// slope, dα/dε_v = slope(α), integrated exactly over the step (α_new =
+    /// Φ⁻¹(Φ(α) + Δε_v)), and never returns to the curve (docs/physics.md §3.10;
+    /// iSALE's explicit step, in its limit of small steps). On the curve and on its
+    /// elastic side both agree.
+    pub fn update_along_local_slope(&self, alpha: f64, eps_v: f64, d_eps: f64) -> f64 {
+        self.step(alpha, eps_v, d_eps, true)
+    }
+
+    fn step(&self, alpha: f64, eps_v: f64, d_eps: f64, local_slope: bool) -> f64 {
         if !self.porous() {
             return 1.0;
         }
@@ -381,6 +395,10 @@ impl EpsAlpha {
             // On the curve, or on its less compacted side (a state only mixing can
             // make, ε_v < ε*(α)): the master curve is the loading envelope, so α
             // goes to it. For a point on the curve this is Φ⁻¹(Φ(α) + Δε_v).
+            // `local_slope`: from the present α along its own slope instead.
+            if local_slope {
+                return self.plastic_alpha(&dv, self.plastic_strain(&dv, a) + d_eps).clamp(1.0, a);
+            }
             return self.plastic_alpha(&dv, e1).clamp(1.0, a);
         }
         let (ah, eh) = if !self.elastic_active() {
@@ -656,6 +674,61 @@ mod tests {
             assert!((a - m.alpha_of_strain(e_mix - 0.01)).abs() < 1e-12, "{a} vs {}", m.alpha_of_strain(e_mix - 0.01));
             if m.chi == 1.0 {
                 assert_eq!(m.update(a_mix, e_mix, 0.01), a_mix, "no compaction on unloading");
+            }
+        }
+    }
+
+    #[test]
+    fn a_mixed_state_above_the_curve_compacts_along_its_local_slope() {
+        for m in [dunite_matrix(1.0), dunite_matrix(1.06), EpsAlpha::new(2.0, -1e-3, 0.98, 1.2, 0.5).unwrap()] {
+            let (e1, e2) = (-0.1f64, -0.6f64);
+            let (a1, a2) = (m.alpha_of_strain(e1), m.alpha_of_strain(e2));
+            let e_mix = -(0.5 * (-e1).exp() + 0.5 * (-e2).exp()).ln();
+            let a_mix = 1.0 / (0.5 / a1 + 0.5 / a2);
+            // One step equals many small forward-Euler steps dα = slope(α) dε from
+            // the present α (iSALE's explicit update in the limit of small steps).
+            let (n, de) = (100_000, -0.05 / 100_000.0);
+            let mut a = a_mix;
+            for _ in 0..n {
+                a += m.plastic_slope(a) * de;
+            }
+            let one = m.update_along_local_slope(a_mix, e_mix, -0.05);
+            assert!((one - a).abs() < 1e-6 * a, "{m:?}: one step {one}, forward Euler {a}");
+            // It stays on the less compacted side: the curve is not the envelope here.
+            assert!(one > m.alpha_of_strain(e_mix - 0.05) + 1e-3, "{one} vs curve {}", m.alpha_of_strain(e_mix - 0.05));
+            // On the curve and on its elastic side both updates agree to the bit.
+            for (a0, e0, d) in [(m.alpha0, 0.0, -0.3), (m.alpha_of_strain(-0.3), -0.1, -0.4), (m.alpha_of_strain(-0.3), -0.3, 0.1)] {
+                assert_eq!(m.update(a0, e0, d), m.update_along_local_slope(a0, e0, d));
+            }
+            // On the curve a step along the local slope lands on it (to rounding).
+            let a = m.update_along_local_slope(m.alpha_of_strain(-0.3), -0.3, -0.2);
+            assert!((a - m.alpha_of_strain(-0.5)).abs() < 1e-12, "{a} vs {}", m.alpha_of_strain(-0.5));
+        }
+    }
+
+    #[test]
+    fn load_unload_reload_compacts_only_on_the_first_loading() {
+        for m in [dunite_matrix(1.0), dunite_matrix(1.06)] {
+            for local in [false, true] {
+                let step = |a, e, d| if local { m.update_along_local_slope(a, e, d) } else { m.update(a, e, d) };
+                let (mut a, mut e) = (m.alpha0, 0.0);
+                // Steps that are powers of two, so that the strain returns exactly.
+                let de = 1.0 / 1024.0;
+                for _ in 0..400 {
+                    a = step(a, e, -de);
+                    e -= de;
+                }
+                let loaded = a;
+                assert!((loaded - m.alpha_of_strain(e)).abs() < 1e-9, "first loading follows the curve");
+                // unload by 0.2, then reload to the same strain in small steps: no compaction
+                for d in std::iter::repeat_n(2.0 * de, 100).chain(std::iter::repeat_n(-2.0 * de, 100)) {
+                    a = step(a, e, d);
+                    e += d;
+                    assert_eq!(a, loaded, "unloading and reloading below the previous strain do not compact (local {local})");
+                }
+                // loading beyond it compacts again, from the curve
+                a = step(a, e, -0.1);
+                assert!((a - m.alpha_of_strain(e - 0.1)).abs() < 1e-9 && a < loaded);
             }
         }
     }

@@ -272,6 +272,19 @@ pub fn initial_state(scene: &Scene, g: &Grid, eos: &[Eos]) -> (State, Option<Mat
                 ms.set_porous(g, m, porosity_model(ps), theta);
             }
         }
+        let n = &scene.numerics;
+        let history = crate::hydro::compaction::CompactionHistory {
+            cell_strain: n.compaction_strain == crate::config::CompactionStrain::Cell,
+            local_slope: n.compaction_step == crate::config::CompactionStep::LocalSlope,
+            gates: n.compaction_gates,
+        };
+        ms.set_compaction_history(g, history);
+        if history.cell_strain && n.compaction_thermal_strain {
+            // The cell's strain is shared: every solid's thermal expansion comes out of it.
+            for m in 0..eos.len() {
+                ms.set_thermal_expansion(m, crate::porosity::thermal_expansion(&eos[m]));
+            }
+        }
         let strength: Vec<_> = scene.materials.iter().map(|m| m.strength.as_ref().map(|s| crate::config::strength_params(s).expect("validated"))).collect();
         if strength.iter().any(Option::is_some) {
             ms.set_strength(crate::hydro::strength_stage::StressState::new(g, strength));
