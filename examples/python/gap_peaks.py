@@ -20,20 +20,9 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from runfile import names  # noqa: E402  (beside this script)
+from runfile import names, nearest_surface, surface_points  # noqa: E402  (beside this script)
 
 BANDS = [0.0, 0.1, 0.25, 0.5, 1.0, 2.0, 4.0]
-
-
-def surface_points(f):
-    """Centres (x, y) of the chondrule cells at t = 0 that border a non-chondrule cell."""
-    solid = f["fields/000000/vfrac_chondrule"][()] > 0.5  # (ny, nx)
-    inner = solid.copy()
-    inner[:, 1:] &= solid[:, :-1]
-    inner[:, :-1] &= solid[:, 1:]
-    inner &= np.roll(solid, 1, axis=0) & np.roll(solid, -1, axis=0)  # periodic along y
-    j, i = np.nonzero(solid & ~inner)
-    return f["grid/x_cells"][()][i], f["grid/y_cells"][()][j]
 
 
 def main():
@@ -56,15 +45,7 @@ def main():
         sx, sy = surface_points(f)
     if sx.size == 0:
         raise SystemExit("no chondrule in this run")
-    dist, lee = np.empty(x.size), np.empty(x.size, dtype=bool)
-    for s in range(0, x.size, 2048):  # in chunks: tracers × surface cells at once
-        dx = sx[None, :] - x[s:s + 2048, None]
-        dy = sy[None, :] - y[s:s + 2048, None]
-        dy -= width * np.round(dy / width)
-        d2 = dx * dx + dy * dy
-        k = np.argmin(d2, axis=1)
-        dist[s:s + 2048] = np.sqrt(d2[np.arange(k.size), k]) / radius
-        lee[s:s + 2048] = dx[np.arange(k.size), k] < 0.0
+    dist, lee = nearest_surface(x, y, sx, sy, width, radius)
     finite = np.isfinite(peak)
     print(f"{a.run}: {keep.sum()} {a.plate} matrix tracers, mean peak {np.average(peak[finite], weights=volume[finite]):.2f} GPa")
     print("band (mean radii)   lee: n, mean peak (GPa)   stoss: n, mean peak (GPa)")
