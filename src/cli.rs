@@ -193,6 +193,7 @@ pub struct RunArgs {
 
 /// Entry point of the binary; returns the exit code.
 pub fn main() -> i32 {
+    exit_quietly_when_the_reader_goes_away();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
@@ -223,6 +224,23 @@ pub fn main() -> i32 {
             }
         },
     }
+}
+
+/// A reader that goes away (`mesoshock eos info dunite-aneos | head -n 1`) ends the
+/// command quietly with exit code 0, as ripgrep does: Rust ignores SIGPIPE, so the
+/// print macros panic on the broken pipe; this hook exits instead. A run's output
+/// file is complete before it prints its summary, so nothing is lost.
+fn exit_quietly_when_the_reader_goes_away() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let payload = info.payload();
+        let message = payload.downcast_ref::<String>().map(String::as_str).or_else(|| payload.downcast_ref::<&str>().copied()).unwrap_or("");
+        // The print macros' message, or an unwrapped write's `Os { kind: BrokenPipe, .. }`.
+        if message.contains("Broken pipe") || message.contains("BrokenPipe") {
+            std::process::exit(EXIT_OK);
+        }
+        default(info);
+    }));
 }
 
 fn load(args: &SceneArgs) -> Result<(Scene, String), i32> {

@@ -190,3 +190,17 @@ fn eos_info_and_convert_work_by_name() {
     let o = bin().args(["eos", "info", "no-such-table"]).output().unwrap();
     assert_input_error(&o, &["no-such-table"]);
 }
+
+/// A reader that goes away before the command has printed (`… | head -n 1`): the
+/// command exits 0 with nothing on stderr, instead of panicking on the broken pipe.
+#[test]
+fn a_closed_pipe_ends_a_printing_command_quietly() {
+    for args in [&["eos", "info", "dunite-aneos"][..], &["check", "configs/reference.toml"][..]] {
+        let mut child = bin().args(args).current_dir(repo(".")).stdout(std::process::Stdio::piped()).stderr(std::process::Stdio::piped()).spawn().unwrap();
+        drop(child.stdout.take()); // the reader is gone before the first line
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(0), "{args:?}: {err}");
+        assert!(err.is_empty(), "{args:?}: {err}");
+    }
+}
