@@ -206,7 +206,18 @@ def check(path):
                     fail(f"{where}/{name}: dtype {ds.dtype}, expected float64")
                     continue
                 values = ds[()]
-                if "fill" in ds.attrs:
+                if "fill" in ds.attrs and text(ds.attrs["fill"]).startswith("NaN where the matter fills less than "):
+                    # The bulk porosity: NaN exactly where all materials together fill
+                    # less than X of the cell ("NaN where the matter fills less than X
+                    # of the cell").
+                    limit = float(text(ds.attrs["fill"]).split()[7])
+                    matter = sum(g[k][()] for k in g if k.startswith("vfrac_"))
+                    absent = matter < limit
+                    if not np.array_equal(np.isnan(values), absent):
+                        fail(f"{where}/{name}: NaN in {np.isnan(values).sum()} cells, matter < {limit} in {absent.sum()}")
+                    elif not np.all(np.isfinite(values[~absent])):
+                        fail(f"{where}/{name}: non-finite values where there is matter")
+                elif "fill" in ds.attrs:
                     # A per-material field: NaN exactly where its material is absent,
                     # as the attribute says ("NaN where vfrac_M < 1e-6").
                     fill = text(ds.attrs["fill"])

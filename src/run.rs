@@ -211,8 +211,10 @@ fn impact_attrs(scene: &Scene, m: &crate::config::Mesoscale) -> Vec<(String, hdf
 }
 
 /// Bulk porosity of the matter in each cell: the pore volume of the porous
-/// materials over the matter volume, Σ_m f_m (1 − 1/α_m) / Σ_m f_m (0 where the cell
-/// is void). None without porous materials.
+/// materials over the matter volume, Σ_m f_m (1 − 1/α_m) / Σ_m f_m; NaN where the
+/// matter fills less than [`ABSENT_FRACTION`] of the cell (void: no matter to have
+/// pores, and a sliver's α is not a state worth drawing). None without porous
+/// materials.
 fn porosity_field(s: &Solver) -> Option<Vec<f64>> {
     let m = s.materials.as_ref().filter(|m| m.any_porous())?;
     let g = &s.state.grid;
@@ -228,7 +230,7 @@ fn porosity_field(s: &Solver) -> Option<Vec<f64>> {
                     pores += f * (1.0 - 1.0 / m.distension_field(n)[k]);
                 }
             }
-            out.push(if matter > crate::hydro::materials::F_EPS { pores / matter } else { 0.0 });
+            out.push(if matter >= ABSENT_FRACTION { pores / matter } else { f64::NAN });
         }
     }
     Some(out)
@@ -283,8 +285,9 @@ fn write_snapshot(w: &mut RunWriter, s: &mut Solver, index: usize, diag: &Diagno
     fields.extend([cell("vx_cell", "m/s", &vxc), cell("vy_cell", "m/s", &vyc), node("vx", "m/s", &vx), node("vy", "m/s", &vy)]);
     fields.push(FieldData { name: "velocity", unit: "m/s", centring: Centring::NodeVector, data: &velocity, fill: None });
     let porosity = porosity_field(s);
+    let porosity_fill = format!("NaN where the matter fills less than {ABSENT_FRACTION:e} of the cell");
     if let Some(p) = &porosity {
-        fields.push(cell("porosity", "1", p));
+        fields.push(FieldData { name: "porosity", unit: "1", centring: Centring::Cell, data: p, fill: Some(&porosity_fill) });
     }
     for (name, unit, data, fill) in &per_material {
         fields.push(FieldData { name, unit, centring: Centring::Cell, data, fill: fill.as_deref() });

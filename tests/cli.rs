@@ -204,3 +204,31 @@ fn a_closed_pipe_ends_a_printing_command_quietly() {
         assert!(err.is_empty(), "{args:?}: {err}");
     }
 }
+
+/// The bulk `porosity` field has no value where the cell holds (almost) no matter:
+/// NaN exactly where the materials fill less than 1e-6 of it (the void behind the
+/// flyer), finite elsewhere, and the dataset says so in its `fill` attribute.
+#[test]
+fn the_bulk_porosity_field_is_nan_where_there_is_no_matter() {
+    let dir = tempfile::tempdir().unwrap();
+    let h5 = dir.path().join("tiny.h5");
+    let reference = repo("configs/reference.toml");
+    let out = bin()
+        .arg("run")
+        .arg(&reference)
+        .args(["--set", "resolution.cppr=2.5", "--set", "time.max_cycles=2", "--set", "output.png=[]", "--quiet", "-o"])
+        .arg(&h5)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let f = hdf5_reader::Hdf5File::open(&h5).unwrap();
+    let phi = read_f64(&f, "fields/000000/porosity");
+    let (m, c) = (read_f64(&f, "fields/000000/vfrac_matrix"), read_f64(&f, "fields/000000/vfrac_chondrule"));
+    let void = (0..phi.len()).filter(|&k| m[k] + c[k] < 1e-6).count();
+    assert!(void > 0, "the scene has void behind the flyer");
+    for k in 0..phi.len() {
+        assert_eq!(phi[k].is_nan(), m[k] + c[k] < 1e-6, "cell {k}: porosity {}, matter {}", phi[k], m[k] + c[k]);
+    }
+    let fill = f.dataset("fields/000000/porosity").unwrap().attribute("fill").unwrap().read_string().unwrap();
+    assert!(fill.contains("NaN") && fill.contains("1e-6"), "{fill}");
+}
