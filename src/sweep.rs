@@ -160,7 +160,11 @@ fn name_piece(s: &str) -> String {
 
 /// Parses sweep text (`file` labels errors; paths resolve against `dir`).
 pub fn parse_sweep(text: &str, file: &str, dir: &Path) -> Result<Sweep, String> {
-    let spec: SweepFile = toml::from_str(text).map_err(|e| format!("{file}: {}", e.to_string().trim()))?;
+    let spec: SweepFile = toml::from_str(text).map_err(|e: toml::de::Error| {
+        // file:line:column: the message, with a did-you-mean for a misspelt key.
+        let at = e.span().map(|s| crate::config::line_col(text, s.start)).map_or(String::new(), |(l, c)| format!(":{l}:{c}"));
+        format!("{file}{at}: {}", crate::config::with_suggestion(e.message()))
+    })?;
     let mut lists = Vec::new();
     flatten("", &spec.sweep.vary, &mut lists).map_err(|e| format!("{file}: {e}"))?;
     let combos: Vec<Vec<usize>> = match spec.sweep.mode.as_str() {

@@ -100,7 +100,8 @@ fn impossible_abundance_is_refused_naming_the_key() {
     assert!(t.elapsed().as_secs_f64() < 10.0);
     let e = load_scene(&reference(), &["sample.matrix_abundance=1.5".into()]).unwrap_err();
     assert_eq!(e.key.as_deref(), Some("sample.matrix_abundance"));
-    assert!(e.to_string().contains("reference.toml") && e.message.contains("1.5"), "{e}");
+    // the value came from --set, so the error names the override, not the file
+    assert!(e.to_string().starts_with("--set: sample.matrix_abundance: ") && e.message.contains("1.5"), "{e}");
 }
 
 #[test]

@@ -212,6 +212,8 @@ fn bad_sweep_files_are_refused() {
         ("[sweep]\nmode = \"diagonal\"\n", "sweep.mode: `diagonal`"),
         ("[sweep]\nseeds = [1, 1]\n", "sweep.seeds: 1 is listed twice"),
         ("[sweep]\nsedes = [1]\n", "unknown field `sedes`"),
+        ("[sweep]\nmdoe = \"zip\"\n", "bad.toml:4:1: unknown field `mdoe`, expected one of `mode`, `seeds`, `vary`; did you mean `mode`?"),
+        ("[sweep.vary]\nimpact.velocty = [3.0]\n", "did you mean `velocity`?"),
         ("[sweep.vary]\nimpact.velocity = 3.0\n", "sweep.vary.impact.velocity: expected a non-empty list"),
         ("[sweep.vary]\nimpact.velocty = [3.0]\n", "impact.velocty"),
     ] {

@@ -81,13 +81,103 @@ pub fn parse_spec(text: &str, file: &str, overrides: &[String]) -> Result<SceneS
     }
     let schema_error = |e: serde_path_to_error::Error<toml::de::Error>| {
         let key = e.path().to_string();
-        let message = with_suggestion(&e.inner().to_string());
+        let message = plain_types(&with_suggestion(&e.inner().to_string()));
         SceneError { file: file.to_string(), key: (key != ".").then_some(key), position: None, message }
     };
-    if is_mesoscale(&table) {
-        Ok(SceneSpec::PlanarImpact(Box::new(serde_path_to_error::deserialize(table).map_err(schema_error)?)))
-    } else {
-        Ok(SceneSpec::Plain(serde_path_to_error::deserialize(table).map_err(schema_error)?))
+    // A whole number written as a float (`1e3`, `100.0`) where the schema wants an
+    // integer is taken as that integer: the scene is read again with it converted.
+    // A bounded number of times: each pass converts one value.
+    let mut passes = 0;
+    loop {
+        let result = if is_mesoscale(&table) {
+            serde_path_to_error::deserialize(table.clone()).map(|s| SceneSpec::PlanarImpact(Box::new(s)))
+        } else {
+            serde_path_to_error::deserialize(table.clone()).map(SceneSpec::Plain)
+        };
+        match result {
+            Err(e) if passes < 64 && whole_float_to_integer(&mut table, &e) => passes += 1,
+            other => return other.map_err(|e| blame_overrides(schema_error(e), overrides)),
+        }
+    }
+}
+
+/// If `e` refuses a float where an integer is wanted and that float is a whole
+/// number, makes it an integer in `table`; whether it did.
+fn whole_float_to_integer(table: &mut toml::Table, e: &serde_path_to_error::Error<toml::de::Error>) -> bool {
+    let msg = e.inner().to_string();
+    let wants_integer = ["expected u", "expected i"].iter().any(|w| msg.contains(w));
+    if !(msg.starts_with("invalid type: floating point") && wants_integer) {
+        return false;
+    }
+    let mut cur = Some(table);
+    let mut slot: Option<&mut toml::Value> = None;
+    for seg in e.path().iter() {
+        let next = match (seg, slot.take()) {
+            (serde_path_to_error::Segment::Map { key }, None) => cur.take().and_then(|t| t.get_mut(key.as_str())),
+            (serde_path_to_error::Segment::Map { key }, Some(toml::Value::Table(t))) => t.get_mut(key.as_str()),
+            (serde_path_to_error::Segment::Seq { index }, Some(toml::Value::Array(a))) => a.get_mut(*index),
+            _ => None,
+        };
+        match next {
+            Some(v) => slot = Some(v),
+            None => return false,
+        }
+    }
+    match slot {
+        Some(v @ toml::Value::Float(_)) => {
+            let x = v.as_float().expect("a float");
+            if x.fract() == 0.0 && x.abs() < 9.0e15 {
+                *v = toml::Value::Integer(x as i64);
+                true
+            } else {
+                false
+            }
+        }
+        _ => false,
+    }
+}
+
+/// serde's Rust type names in a message in words (`expected u64` → `expected a whole
+/// number ≥ 0`), and its `floating point` in plain terms.
+fn plain_types(msg: &str) -> String {
+    let words = [
+        ("expected u64", "expected a whole number ≥ 0"),
+        ("expected u32", "expected a whole number ≥ 0"),
+        ("expected usize", "expected a whole number ≥ 0"),
+        ("expected i64", "expected a whole number"),
+        ("expected i32", "expected a whole number"),
+        ("expected f64", "expected a number"),
+        ("floating point `", "the number `"),
+        ("invalid type: sequence", "invalid type: an array"),
+        ("invalid type: map", "invalid type: a table"),
+        ("expected a sequence", "expected an array"),
+        ("expected a map", "expected a table"),
+    ];
+    let mut out = msg.to_string();
+    for (rust, plain) in words {
+        out = out.replace(rust, plain);
+    }
+    if msg.contains("floating point `") && ["expected u", "expected i"].iter().any(|w| msg.contains(w)) {
+        out.push_str("; a whole number written as a float, such as 1e3, is accepted, this one is not whole");
+    }
+    out
+}
+
+/// An error at a key that a `--set` override gave is the override's, not the
+/// file's: `file` becomes `--set`, and the message says which value was given.
+pub fn blame_overrides(err: SceneError, overrides: &[String]) -> SceneError {
+    let Some(key) = err.key.as_deref() else { return err };
+    // serde writes array elements as `[i]`, overrides as `.i`.
+    let key = key.replace('[', ".").replace(']', "");
+    let given = overrides
+        .iter()
+        .rev()
+        .filter_map(|ov| ov.split_once('='))
+        .map(|(k, v)| (k.trim(), v.trim()))
+        .find(|(k, _)| key == *k || key.starts_with(&format!("{k}.")));
+    match given {
+        Some((k, v)) => SceneError { file: "--set".into(), key: err.key.clone(), position: None, message: format!("{} (given `{k}={v}`)", err.message) },
+        None => err,
     }
 }
 
@@ -109,14 +199,14 @@ pub fn finish(mut scene: Scene, file: &str, base_dir: &Path) -> Result<Scene, Sc
 /// generator, so it is read by `scenes::parse_scene`, which takes every scene.
 pub fn parse_scene(text: &str, file: &str, overrides: &[String]) -> Result<Scene, SceneError> {
     match parse_spec(text, file, overrides)? {
-        SceneSpec::Plain(scene) => finish(scene, file, Path::new(".")),
+        SceneSpec::Plain(scene) => finish(scene, file, Path::new(".")).map_err(|e| blame_overrides(e, overrides)),
         SceneSpec::PlanarImpact(_) => {
             Err(SceneError::at(file, "impact", "a planar-impact scene is expanded by the scenes layer; read it with scenes::parse_scene"))
         }
     }
 }
 
-fn line_col(text: &str, offset: usize) -> (usize, usize) {
+pub(crate) fn line_col(text: &str, offset: usize) -> (usize, usize) {
     let before = &text[..offset.min(text.len())];
     let line = before.matches('\n').count() + 1;
     let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
@@ -124,7 +214,7 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
 }
 
 /// Adds "did you mean …?" to serde's unknown-field/variant messages.
-fn with_suggestion(msg: &str) -> String {
+pub(crate) fn with_suggestion(msg: &str) -> String {
     // toml appends "\nin `table`"; the key path already says where.
     let msg = msg.lines().next().unwrap_or("").trim().to_string();
     let Some(rest) = msg.strip_prefix("unknown field `").or_else(|| msg.strip_prefix("unknown variant `")) else {
@@ -181,6 +271,29 @@ pressure = 1.0
         let e = parse_scene(MINIMAL, "m.toml", &["initial.background.density=-1".into()]).unwrap_err();
         assert_eq!(e.key.as_deref(), Some("initial.background.density"));
         assert!(e.message.contains("-1"), "{}", e.message);
+    }
+
+    #[test]
+    fn whole_floats_count_as_integers_and_override_errors_blame_the_override() {
+        let set = |ov: &[&str]| parse_scene(MINIMAL, "m.toml", &ov.iter().map(|s| s.to_string()).collect::<Vec<_>>());
+        assert_eq!(set(&["time.max_cycles=1e3"]).unwrap().time.max_cycles, Some(1000));
+        let in_file = MINIMAL.replace("end = 0.1", "end = 0.1\nmax_cycles = 250.0");
+        assert_eq!(parse_scene(&in_file, "m.toml", &[]).unwrap().time.max_cycles, Some(250));
+        let e = set(&["time.max_cycles=1.5"]).unwrap_err();
+        assert_eq!((e.file.as_str(), e.key.as_deref()), ("--set", Some("time.max_cycles")), "{e}");
+        assert!(e.message.contains("whole number") && e.message.contains("not whole") && e.message.contains("given `time.max_cycles=1.5`"), "{e}");
+        let e = set(&["time.max_cycles=abc"]).unwrap_err().to_string();
+        assert!(e.starts_with("--set: time.max_cycles: ") && e.contains("expected a whole number ≥ 0") && !e.contains("u64"), "{e}");
+        let e = set(&["grid.cells=[10, 2.5]"]).unwrap_err().to_string();
+        assert!(e.starts_with("--set: grid.cells[1]: ") && e.contains("given `grid.cells=[10, 2.5]`"), "{e}");
+        // a validation error at an overridden key is the override's too
+        let e = set(&["time.end=-1"]).unwrap_err();
+        assert_eq!(e.file, "--set", "{e}");
+        // an error elsewhere still names the file
+        let bad = MINIMAL.replace("gamma = 1.4", "gamma = \"x\"");
+        let e = parse_scene(&bad, "m.toml", &["time.end=0.2".into()]).unwrap_err();
+        assert_eq!(e.file, "m.toml", "{e}");
+        assert!(!e.message.contains("f64") && e.message.contains("expected a number"), "{e}");
     }
 
     #[test]

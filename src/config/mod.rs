@@ -13,7 +13,8 @@ mod validate;
 
 pub use boundary::{BoundaryKind, BoundarySpec};
 pub use impact::{Inclusion, Mesoscale, Plate};
-pub use load::{SceneError, SceneSpec, finish, parse_scene, parse_spec, read_scene_text};
+pub use load::{SceneError, SceneSpec, blame_overrides, finish, parse_scene, parse_spec, read_scene_text};
+pub(crate) use load::{line_col, with_suggestion};
 pub use overrides::apply_override;
 
 use serde::Deserialize;

@@ -37,9 +37,10 @@ pub fn parse_scene(text: &str, file: &str, overrides: &[String]) -> Result<Scene
 /// Parses scene text with table paths resolved against `base_dir`, expands a
 /// problem generator's schema, and validates the result (loading every table).
 pub fn parse_scene_in(text: &str, file: &str, overrides: &[String], base_dir: &Path) -> Result<Scene, SceneError> {
+    let blame = |e| crate::config::blame_overrides(e, overrides);
     let scene = match parse_spec(text, file, overrides)? {
         SceneSpec::Plain(scene) => scene,
-        SceneSpec::PlanarImpact(spec) => planar_impact::expand(&spec, file, base_dir)?,
+        SceneSpec::PlanarImpact(spec) => planar_impact::expand(&spec, file, base_dir).map_err(blame)?,
     };
-    finish(scene, file, base_dir)
+    finish(scene, file, base_dir).map_err(blame)
 }
