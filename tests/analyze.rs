@@ -364,3 +364,33 @@ fn options_change_the_selection_and_bad_values_are_refused() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no-such-file.h5"));
 }
+
+/// `--plots DIR` is checked before any work: a path that is a file, or a directory
+/// holding an earlier analysis's figures, is refused with exit 2 and nothing on
+/// stdout; `--force` overwrites.
+#[test]
+fn plots_into_a_file_or_over_earlier_figures_are_refused_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("synthetic.h5");
+    write_synthetic(&path);
+    let run = |plots: &Path, extra: &[&str]| Command::new(BIN).arg("analyze").arg(&path).arg("--plots").arg(plots).args(extra).output().unwrap();
+    let file = dir.path().join("not_a_dir");
+    std::fs::write(&file, "x").unwrap();
+    let out = run(&file, &[]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(out.stdout.is_empty() && err.contains("not_a_dir") && err.contains("not a directory"), "{err}");
+    let plots = dir.path().join("plots");
+    let first = run(&plots, &[]);
+    assert!(first.status.success(), "{}", String::from_utf8_lossy(&first.stderr));
+    let written = std::fs::read(plots.join("histograms.png")).unwrap();
+    std::fs::write(plots.join("histograms.png"), b"mine").unwrap();
+    let again = run(&plots, &[]);
+    let err = String::from_utf8_lossy(&again.stderr);
+    assert_eq!(again.status.code(), Some(2), "{err}");
+    assert!(again.stdout.is_empty() && err.contains("histograms.png") && err.contains("--force"), "{err}");
+    assert_eq!(std::fs::read(plots.join("histograms.png")).unwrap(), b"mine", "nothing overwritten");
+    let forced = run(&plots, &["--force"]);
+    assert!(forced.status.success(), "{}", String::from_utf8_lossy(&forced.stderr));
+    assert_eq!(std::fs::read(plots.join("histograms.png")).unwrap(), written);
+}

@@ -66,6 +66,9 @@ pub struct AnalyzeArgs {
     /// Write PNG plots (histograms, profiles, final fields) into this directory (one file only).
     #[arg(long, value_name = "DIR")]
     pub plots: Option<PathBuf>,
+    /// With --plots: overwrite the figures an earlier analysis left in DIR.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// The selection and timing rules of a reduction (see the module docs).
@@ -600,6 +603,12 @@ pub fn main(a: AnalyzeArgs) -> i32 {
     }
     if a.plots.is_some() && a.files.len() != 1 {
         eprintln!("error: --plots takes exactly one run file ({} given)", a.files.len());
+        return EXIT_INPUT;
+    }
+    if let Some(dir) = &a.plots
+        && let Err(e) = plots::check_dir(dir, a.force)
+    {
+        eprintln!("error: --plots {}: {e}", dir.display());
         return EXIT_INPUT;
     }
     let mut results = Vec::new();

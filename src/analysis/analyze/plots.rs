@@ -39,6 +39,26 @@ const STRIP_CELLS: f64 = 5.0;
 /// Percentiles that bound a histogram's range.
 pub const HISTOGRAM_PERCENTILES: (f64, f64) = (0.5, 99.5);
 
+/// Whether `dir` can take the figures before any work is done: not a file, and
+/// holding no figure of an earlier analysis unless `force` (the names this writes:
+/// the fixed ones and `final_*.png`).
+pub fn check_dir(dir: &Path, force: bool) -> Result<(), String> {
+    if dir.exists() && !dir.is_dir() {
+        return Err("exists and is not a directory".into());
+    }
+    let Ok(entries) = std::fs::read_dir(dir) else { return Ok(()) };
+    let fixed = ["histograms.png", "pressure_profiles.png", "pressure_rows.png", "porosity_strips.png"];
+    let mut earlier: Vec<String> = entries
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|n| fixed.contains(&n.as_str()) || (n.starts_with("final_") && n.ends_with(".png")))
+        .collect();
+    earlier.sort();
+    if earlier.is_empty() || force {
+        return Ok(());
+    }
+    Err(format!("holds the figures of an earlier analysis ({}); use --force to overwrite them, or another directory", earlier.join(", ")))
+}
+
 /// Writes every plot of the run at `path` into `dir` (created if missing); returns the files.
 pub fn write_all(path: &Path, o: &Options, dir: &Path) -> Result<Vec<PathBuf>, String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
