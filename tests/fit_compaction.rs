@@ -1,7 +1,7 @@
 //! `mesoshock fit compaction`: rows made by the porous Hugoniot itself with known
 //! κ and α_x are fitted back to those values.
 
-use mesoshock::analysis::fit_compaction::{FitSettings, Observation, fit, predict};
+use mesoshock::analysis::fit_compaction::{Fit, FitSettings, Observation, conditioning_warnings, fit, predict};
 use mesoshock::eos::{Eos, library};
 use std::path::Path;
 
@@ -101,4 +101,29 @@ fn cli_fits_a_csv_and_reports_bad_input() {
     let (code, _, err) = mesoshock(&["fit", "compaction", bad.to_str().unwrap()]);
     assert_eq!(code, 2);
     assert!(err.contains("line 3") && err.contains("v_i") && err.contains("-5"), "{err}");
+}
+
+/// A well-determined fit warns of nothing; one whose σ dwarfs κ (κ 1.39 ± 802, as
+/// seen on fully compacted rows) is called ill-conditioned, with the runs to add.
+#[test]
+fn an_ill_conditioned_fit_is_named_with_the_runs_to_add() {
+    let eos = dunite();
+    let mut obs = synthetic(&eos, 0.3, 0.9, 1.06, &[500.0, 1000.0, 2000.0, 2500.0]);
+    for (k, o) in obs.iter_mut().enumerate() {
+        o.p_sh *= if k % 2 == 0 { 1.02 } else { 0.98 };
+    }
+    let f = fit(&eos, &obs, FitSettings::default()).unwrap();
+    assert!(conditioning_warnings(&obs, &f).is_empty(), "{:?} (κ {} ± {:?})", conditioning_warnings(&obs, &f), f.kappa, f.sigma_kappa);
+    let compacted: Vec<Observation> = [2000.0, 2500.0, 3000.0]
+        .iter()
+        .map(|&v| Observation { source: format!("v = {v}"), v_i: v, phi_bi: 0.5, p_sh: 3e9, t_bp: 900.0, phi_bf: 0.0 })
+        .collect();
+    let bad = Fit { kappa: 1.39, sigma_kappa: Some(802.0), alpha_x: 1.0, sigma_alpha_x: None, alpha_x_constrained: false, ..f.clone() };
+    let w = conditioning_warnings(&compacted, &bad);
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert!(w[0].contains("ill-conditioned") && w[0].contains("1.390 ± 802") && w[0].contains("below 2000 m/s"), "{w:?}");
+    let no_sigma = Fit { sigma_kappa: None, ..bad.clone() };
+    assert!(conditioning_warnings(&compacted[..2], &no_sigma)[0].contains("no error estimate"));
+    let narrow: Vec<Observation> = compacted.iter().map(|o| Observation { phi_bf: 0.1, ..o.clone() }).collect();
+    assert!(conditioning_warnings(&narrow[..2], &bad)[0].contains("2000–2500 m/s only"));
 }

@@ -386,6 +386,9 @@ pub fn main(a: FitCompactionArgs) -> i32 {
     };
     match fit(&eos, &obs, settings) {
         Ok(f) => {
+            for w in conditioning_warnings(&obs, &f) {
+                eprintln!("warning: {w}");
+            }
             if a.json {
                 println!("{}", json_report(&a, &obs, &f));
             } else {
@@ -398,6 +401,48 @@ pub fn main(a: FitCompactionArgs) -> i32 {
             crate::error::EXIT_RUN_FAILED
         }
     }
+}
+
+/// σ above this share of the value (of κ, or of α_x − 1) counts as ill-conditioned.
+pub const ILL_CONDITIONED: f64 = 0.5;
+
+/// Why the fitted (κ, α_x) are poorly determined by these rows, each with the runs
+/// that would help; empty when the fit is well conditioned.
+pub fn conditioning_warnings(obs: &[Observation], f: &Fit) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut speeds: Vec<f64> = obs.iter().map(|o| o.v_i).collect();
+    speeds.sort_by(f64::total_cmp);
+    let (slowest, fastest) = (speeds.first().copied().unwrap_or(f64::NAN), speeds.last().copied().unwrap_or(f64::NAN));
+    let listed = speeds.iter().map(|v| format!("{v:.0}")).collect::<Vec<_>>().join(", ");
+    // Which runs would add information on κ.
+    let more_for_kappa = if obs.iter().all(|o| o.phi_bf < 0.01) {
+        format!(
+            "every row ends fully compacted (φ_bf < 0.01), so porosity says nothing about κ: add slower runs (below {slowest:.0} m/s) whose samples keep porosity"
+        )
+    } else if fastest < 1.5 * slowest {
+        format!("the rows span {slowest:.0}–{fastest:.0} m/s only: add runs below and above that range")
+    } else {
+        format!("add runs between the present speeds ({listed} m/s)")
+    };
+    match f.sigma_kappa {
+        None => out.push(format!("κ has no error estimate ({} rows, 3 residuals each, for 2 parameters, or a singular Jacobian): {more_for_kappa}", obs.len())),
+        Some(s) if s > ILL_CONDITIONED * f.kappa => {
+            out.push(format!("the fit is ill-conditioned: κ = {:.3} ± {s:.3} (σ is {:.0} % of κ); {more_for_kappa}", f.kappa, 100.0 * s / f.kappa))
+        }
+        _ => {}
+    }
+    if f.alpha_x_constrained
+        && let Some(s) = f.sigma_alpha_x
+        && f.alpha_x > 1.0
+        && s > ILL_CONDITIONED * (f.alpha_x - 1.0)
+    {
+        out.push(format!(
+            "α_x is poorly determined: α_x = {:.4} ± {s:.4} (σ above {:.0} % of α_x − 1): add faster runs (above {fastest:.0} m/s), whose shocked states reach the power-law regime",
+            f.alpha_x,
+            100.0 * ILL_CONDITIONED
+        ));
+    }
+    out
 }
 
 fn json_report(a: &FitCompactionArgs, obs: &[Observation], f: &Fit) -> String {
@@ -417,6 +462,7 @@ fn json_report(a: &FitCompactionArgs, obs: &[Observation], f: &Fit) -> String {
         "kappa": f.kappa, "alpha_x": f.alpha_x, "sigma_kappa": f.sigma_kappa, "sigma_alpha_x": f.sigma_alpha_x,
         "cost": f.cost, "alpha_x_max": f.alpha_x_max, "alpha_x_constrained": f.alpha_x_constrained, "eps_e": a.eps_e, "solid": a.solid, "weights": a.weights,
         "evaluations": f.evaluations, "row_kind": a.rows.kind().name(), "rows": rows,
+        "warnings": conditioning_warnings(obs, f),
     });
     serde_json::to_string_pretty(&doc).unwrap_or_default()
 }
@@ -444,6 +490,9 @@ fn table_report(a: &FitCompactionArgs, obs: &[Observation], f: &Fit) -> String {
     );
     if !f.alpha_x_constrained {
         out += "# warning: no shocked state reaches α < α_x, so the data do not constrain α_x (only α_x ≤ the smallest shocked distension); add faster runs\n";
+    }
+    for w in conditioning_warnings(obs, f) {
+        out += &format!("# warning: {w}\n");
     }
     out += &format!(
         "{:>8} {:>7} {:>10} {:>10} {:>8} {:>8} {:>7} {:>7} {:>8} {:>8} {:>8}\n",
