@@ -8,7 +8,8 @@ point from the nearest chondrule surface (the boundary cells of the t = 0 chondr
 fraction, periodic along y), in mean chondrule radii, and the side: "lee" when that
 surface point lies behind the tracer (smaller x: the shock met the chondrule
 first), "stoss" when it lies ahead (the matrix is driven against that face). Prints
-the volume-weighted mean peak pressure per distance band and side, and draws it.
+the mean peak pressure per distance band and side, weighted by final tracer volume
+(the weighting of `mesoshock analyze`'s P_mp), and draws it.
 Needs h5py, numpy and matplotlib.
 """
 
@@ -38,7 +39,7 @@ def main():
             raise SystemExit(f"need a plate {a.plate!r} and a matrix; plates: {', '.join(plates)}; materials: {', '.join(materials)}")
         keep = (t["plate"][()] == plates.index(a.plate)) & (t["material"][()] == materials.index("matrix"))
         peak = t["peak/pressure"][()][keep] * 1e-9
-        volume = t["volume0"][()][keep]
+        volume = t["volume"][()][keep]  # final tracer volume, as analyze weights its means
         x, y = t["x0"][()][keep], t["y0"][()][keep]
         radius = f.attrs["cell_size"] * f.attrs["cppr"]
         width = f.attrs["sample_width"]

@@ -10,8 +10,8 @@ at the end, and the share of the plate's matrix volume that loses more than 0.01
 porosity later than 1 µs after the front (in the reverberations). Then the final
 porosity by the distance of the tracer's start from the nearest chondrule surface, in
 mean chondrule radii, on the lee side (that surface point lies behind it: the shock met
-the chondrule first) and the stoss side. All means are weighted by initial tracer
-volume. Prints both tables; draws the second beside the last snapshot's matrix
+the chondrule first) and the stoss side. All means are weighted by final tracer
+volume, as `mesoshock analyze` weights its means. Prints both tables; draws the second beside the last snapshot's matrix
 porosity field where the plate's matrix tracers are at its time (cells at least half
 matrix; chondrules outlined at half fraction). Needs h5py, numpy and matplotlib.
 """
@@ -49,7 +49,7 @@ def main():
         keep = (t["plate"][()] == plates.index(a.plate)) & (t["material"][()] == materials.index("matrix"))
         history = t["history/porosity"][()][:, keep]  # (samples, tracers)
         times = t["history/time"][()]
-        volume = t["volume0"][()][keep]
+        volume = t["volume"][()][keep]  # final tracer volume, as analyze weights its means
         x, y = t["x0"][()][keep], t["y0"][()][keep]
         radius = f.attrs["cell_size"] * f.attrs["cppr"]
         width = f.attrs["sample_width"]

@@ -6,7 +6,8 @@ Usage: python3 peak_pressure_histograms.py RUN.h5 [--plate sample] [--bins 40] [
 The tracers of one plate (default: sample; --plate all for every tracer) are
 binned over the 0.5-99.5 percentiles of their peak pressures, so that a few
 outliers do not set the range; the title says how many fall outside. Each
-material's bars are its share of the material's initial tracer volume.
+material's bars are its share of the material's final tracer volume (as in
+`mesoshock analyze --plots`).
 Needs h5py, numpy and matplotlib.
 """
 
@@ -35,7 +36,7 @@ def main():
         peak = t["peak/pressure"][()] * 1e-9  # GPa
         material = t["material"][()]
         plate = t["plate"][()]
-        volume0 = t["volume0"][()]
+        volume = t["volume"][()]  # final tracer volume, as analyze --plots weights its histograms
     keep = np.isfinite(peak)
     if a.plate != "all":
         if a.plate not in plates:
@@ -53,10 +54,10 @@ def main():
         sel = keep & (material == m)
         if not sel.any():
             continue
-        weights = volume0[sel] / volume0[sel].sum()
+        weights = volume[sel] / volume[sel].sum()
         ax.hist(peak[sel], bins=edges, weights=weights, histtype="stepfilled", alpha=0.5, label=f"{name} ({np.count_nonzero(sel)} tracers)")
     ax.set_xlabel("peak pressure (GPa)")
-    ax.set_ylabel("share of initial volume")
+    ax.set_ylabel("share of final volume")
     where = "all tracers" if a.plate == "all" else f"{a.plate} tracers"
     ax.set_title(f"Peak pressure, {where}\n{outside} of {np.count_nonzero(keep)} outside the 0.5–99.5 percentiles not shown", fontsize=11)
     ax.legend()

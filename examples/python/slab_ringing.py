@@ -68,7 +68,7 @@ def peak_decomposition(f, x, times, cols, plate):
     s = np.clip(np.searchsorted(times, t_peak) - 1, 0, times.size - 2)
     w = np.clip((t_peak - times[s]) / (times[s + 1] - times[s]), 0.0, 1.0)
     shared = (1.0 - w) * cols[s, c] + w * cols[s + 1, c]
-    return peak[idx], shared
+    return peak[idx], shared, t["volume"][()][idx]
 
 
 def main():
@@ -92,10 +92,11 @@ def main():
     else:
         print(f"{a.run}: no snapshot with a compacted slab in the window")
     if parts is not None:
-        peak, shared = parts
-        ok = np.isfinite(shared)
-        print(f"{a.plate} matrix tracers: {ok.sum()}, mean peak {peak[ok].mean() * 1e-9:.2f} GPa = "
-              f"column mean at the peak {shared[ok].mean() * 1e-9:.2f} + local excess {(peak[ok] - shared[ok]).mean() * 1e-9:.2f} GPa")
+        peak, shared, volume = parts
+        ok = np.isfinite(shared) & np.isfinite(volume)
+        mean = lambda v: np.average(v[ok], weights=volume[ok]) * 1e-9  # noqa: E731  (final tracer volume, as analyze)
+        print(f"{a.plate} matrix tracers: {ok.sum()}, mean peak {mean(peak):.2f} GPa = "
+              f"column mean at the peak {mean(shared):.2f} + local excess {mean(peak - shared):.2f} GPa (weighted by final tracer volume)")
     fig, ax = plt.subplots(figsize=(8, 4.5), layout="constrained")
     ax.plot(times * 1e6, slab * 1e-9, "o-", ms=3)
     ax.axvspan(a.window[0] * 1e6, a.window[1] * 1e6, color="0.9", zorder=0, label="window of the statistics")
