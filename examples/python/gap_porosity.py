@@ -24,7 +24,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from runfile import names, nearest_surface, surface_points  # noqa: E402  (beside this script)
+from runfile import matrix_of_plate, nearest_surface, surface_points  # noqa: E402  (beside this script)
 
 BANDS = [0.0, 0.1, 0.25, 0.5, 1.0, 2.0, 4.0]
 AFTER = [0.5e-6, 1.0e-6, 2.0e-6]
@@ -43,10 +43,7 @@ def main():
     a = ap.parse_args()
     with h5py.File(a.run, "r") as f:
         t = f["tracers"]
-        plates, materials = names(t.attrs["plate_names"]), names(t.attrs["material_names"])
-        if a.plate not in plates or "matrix" not in materials:
-            raise SystemExit(f"need a plate {a.plate!r} and a matrix; plates: {', '.join(plates)}; materials: {', '.join(materials)}")
-        keep = (t["plate"][()] == plates.index(a.plate)) & (t["material"][()] == materials.index("matrix"))
+        keep = matrix_of_plate(t, a.plate)
         history = t["history/porosity"][()][:, keep]  # (samples, tracers)
         times = t["history/time"][()]
         volume = t["volume"][()][keep]  # final tracer volume, as analyze weights its means

@@ -37,3 +37,12 @@ def nearest_surface(x, y, sx, sy, width, radius):
         dist[s:s + 2048] = np.sqrt(d2[np.arange(k.size), k]) / radius
         lee[s:s + 2048] = dx[np.arange(k.size), k] < 0.0
     return dist, lee
+
+
+def matrix_of_plate(t, plate):
+    """Mask of the matrix tracers of `plate` in the group /tracers `t`; exits saying
+    what the run has when it has no such plate or no matrix."""
+    plates, materials = names(t.attrs["plate_names"]), names(t.attrs["material_names"])
+    if plate not in plates or "matrix" not in materials:
+        raise SystemExit(f"need a plate {plate!r} and a matrix; plates: {', '.join(plates)}; materials: {', '.join(materials)}")
+    return (t["plate"][()] == plates.index(plate)) & (t["material"][()] == materials.index("matrix"))
