@@ -60,7 +60,7 @@ def main(xmf):
         t = OpenDataFile(tracers)
         t.PointArrayStatus = t.GetProperty("PointArrayInfo")[::2]
         for points, arrays in describe(t, "tracers"):
-            if points == 0 or not {"pressure", "temperature", "porosity", "material", "plate"} <= set(arrays):
+            if points == 0 or not {"pressure", "temperature", "porosity", "id", "material", "plate", "peak_pressure"} <= set(arrays):
                 problems.append("a tracer step has no points or misses an attribute")
     for p in problems:
         print(f"PROBLEM: {p}")

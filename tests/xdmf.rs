@@ -194,10 +194,13 @@ fn check_tracers(dir: &Path, xmf: &str, h5: &str) -> Vec<f64> {
                 assert_eq!(sel[0], if two_d { k as u64 } else { k as u64 * n }, "sample {k}: selection {sel:?}");
             }
         }
-        assert_eq!(names, ["pressure", "temperature", "porosity", "material", "plate"]);
+        // The tracer's id to pick it out, and its peaks (written when the run ends or stops) to colour by.
+        let peaks = ["peak_pressure", "peak_temperature", "time_of_peak_pressure", "time_of_peak_temperature"];
+        assert_eq!(names, ["pressure", "temperature", "porosity", "id", "material", "plate"].into_iter().chain(peaks).collect::<Vec<_>>());
     }
     let base = if two_d { "/tracers/history/" } else { "/tracers/stream/" };
-    assert!(c.seen.iter().all(|p| p.starts_with(base) || p == "/tracers/material" || p == "/tracers/plate"), "{:?}", c.seen);
+    let table = |p: &str| ["/tracers/id", "/tracers/material", "/tracers/plate"].contains(&p) || p.starts_with("/tracers/peak/");
+    assert!(c.seen.iter().all(|p| p.starts_with(base) || table(p)), "{:?}", c.seen);
     assert_eq!(times, stored_times, "one grid per history sample, at its time");
     times
 }

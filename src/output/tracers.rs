@@ -32,7 +32,7 @@ fn stream_chunk(n: usize) -> u64 {
 /// Writes the tracer table and creates the empty history streams.
 pub fn write_table(w: &mut RunWriter, t: &Tracers, material_names: &[String], plate_names: &[&str]) -> Result<(), OutputError> {
     let n = t.len();
-    *w.tracer_entries_mut() = Some(TracerEntries { n, times: Vec::new(), two_d: false });
+    *w.tracer_entries_mut() = Some(TracerEntries { n, times: Vec::new(), two_d: false, peaks: false });
     w.edit("writing the tracer table", |root| {
         root.create_group_with("tracers", |g| {
             g.set_attr("count", AttrValue::I64(n as i64));
@@ -116,7 +116,7 @@ pub fn resume(w: &mut RunWriter, samples: u64, n: usize) -> Result<(), OutputErr
         times = root.dataset("tracers/stream/time")?.read_f64()?;
         Ok(())
     })?;
-    *w.tracer_entries_mut() = Some(TracerEntries { n, times, two_d: false });
+    *w.tracer_entries_mut() = Some(TracerEntries { n, times, two_d: false, peaks: false });
     w.refresh_xdmf()
 }
 
@@ -159,6 +159,9 @@ pub fn finish(w: &mut RunWriter, t: &Tracers, complete: bool) -> Result<(), Outp
         }
         f64_dataset(root, "tracers/volume", &t.volume, "m^2 per m of depth")
     })?;
+    if let Some(e) = w.tracer_entries_mut() {
+        e.peaks = true;
+    }
     if !complete {
         return Ok(());
     }

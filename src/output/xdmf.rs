@@ -65,13 +65,28 @@ pub struct TracerEntries {
     /// True once the histories are the 2-D `/tracers/history/<q>` (time, tracer);
     /// false while they are the 1-D `/tracers/stream/<q>` (time-major).
     pub two_d: bool,
+    /// True once the peaks `/tracers/peak/*` are written (when the run ends).
+    pub peaks: bool,
 }
 
 /// The history quantities listed as tracer attributes: (name, units).
 const TRACER_HISTORY: [(&str, &str); 3] = [("pressure", "Pa"), ("temperature", "K"), ("porosity", "1")];
 
 /// The per-tracer constants listed as tracer attributes: (name, units).
-const TRACER_TABLE: [(&str, &str); 2] = [("material", "index into /tracers material_names"), ("plate", "index into /tracers plate_names")];
+const TRACER_TABLE: [(&str, &str); 3] = [
+    ("id", "tracer number: its column in /tracers/history/*"),
+    ("material", "index into /tracers material_names"),
+    ("plate", "index into /tracers plate_names"),
+];
+
+/// The peaks listed as tracer attributes once the run has written them: (attribute
+/// name, dataset under /tracers/peak, units). ParaView colours the tracers by them.
+const TRACER_PEAKS: [(&str, &str, &str); 4] = [
+    ("peak_pressure", "pressure", "Pa"),
+    ("peak_temperature", "temperature", "K"),
+    ("time_of_peak_pressure", "time_of_peak_pressure", "s"),
+    ("time_of_peak_temperature", "time_of_peak_temperature", "s"),
+];
 
 /// Writes `text` to `path` through a temporary file beside it renamed over it, so a
 /// reader never sees a half-written descriptor.
@@ -228,6 +243,12 @@ pub fn tracer_xdmf_text(h5_file_name: &str, t: &TracerEntries) -> String {
             let _ = writeln!(s, "{ind}<DataItem Dimensions=\"{n}\" NumberType=\"Int\" Precision=\"8\" Format=\"HDF\">{h5}:/tracers/{q}</DataItem>");
             s.push_str("        </Attribute>\n");
         }
+        for (name, q, unit) in TRACER_PEAKS.iter().filter(|_| t.peaks) {
+            let _ = writeln!(s, "        <Attribute Name=\"{name}\" AttributeType=\"Scalar\" Center=\"Node\">");
+            units_info(&mut s, ind, unit);
+            hdf_f64(&mut s, ind, &n.to_string(), &h5, &format!("/tracers/peak/{q}"));
+            s.push_str("        </Attribute>\n");
+        }
         s.push_str("      </Grid>\n");
     }
     s.push_str("    </Grid>\n");
@@ -312,7 +333,7 @@ mod tests {
 
     #[test]
     fn tracers_are_hyperslabs_of_the_stream_or_the_history() {
-        let mut tr = TracerEntries { n: 5, times: vec![0.0, 1e-7, 2e-7], two_d: false };
+        let mut tr = TracerEntries { n: 5, times: vec![0.0, 1e-7, 2e-7], two_d: false, peaks: false };
         let s = tracer_xdmf_text("r.h5", &tr);
         assert_eq!(s.matches("TopologyType=\"Polyvertex\" NumberOfElements=\"5\"").count(), 3);
         assert_eq!(s.matches("GeometryType=\"X_Y_Z\"").count(), 3);
@@ -328,6 +349,15 @@ mod tests {
         assert!(s.contains(">2 0 1 1 1 5</DataItem>"), "{s}");
         assert!(s.contains("Dimensions=\"3 5\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">r.h5:/tracers/history/porosity</DataItem>"));
         assert!(!s.contains("/tracers/stream/"));
+        // Every sample names each tracer by its id; the peaks once the run wrote them.
+        assert_eq!(s.matches(">r.h5:/tracers/id</DataItem>").count(), 3);
+        assert!(!s.contains("/tracers/peak/"), "no peaks before the run ends");
+        tr.peaks = true;
+        let s = tracer_xdmf_text("r.h5", &tr);
+        for (name, q) in [("peak_pressure", "pressure"), ("peak_temperature", "temperature"), ("time_of_peak_pressure", "time_of_peak_pressure")] {
+            assert_eq!(s.matches(&format!("<Attribute Name=\"{name}\" AttributeType=\"Scalar\" Center=\"Node\">")).count(), 3, "{name}");
+            assert!(s.contains(&format!("Dimensions=\"5\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">r.h5:/tracers/peak/{q}</DataItem>")), "{s}");
+        }
     }
 
     #[test]
