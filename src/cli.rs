@@ -371,7 +371,23 @@ fn cmd_setup(a: SetupArgs) -> i32 {
     let domain_end = g.x0 + g.nx as f64 * g.dx;
     let lines: Vec<f64> =
         scene.mesoscale.as_ref().map_or(Vec::new(), |m| m.plates.iter().flat_map(|p| p.x).filter(|&x| x < domain_end).map(|x| (x - g.x0) / g.dx).collect());
-    let img = crate::output::png::material_image(&names, &vfrac, g.nx, g.ny, &lines);
+    let geometry = crate::plot::map::MapGeometry::of(&g);
+    let title = if scene.title.is_empty() { "initial materials".to_string() } else { format!("{}: initial materials", scene.title) };
+    let mut img = match crate::plot::map::materials_picture(&names, &vfrac, &geometry, &title) {
+        Ok(img) => img,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return EXIT_RUN_FAILED;
+        }
+    };
+    // The plate boundaries across the map (cell columns from the domain's start).
+    let map = crate::plot::map::field_layout(&geometry).map;
+    for x in lines {
+        let px = map.x + ((x * map.w as f64 / g.nx as f64).round() as usize).min(map.w.saturating_sub(1));
+        for py in map.y..map.y + map.h {
+            img.put(px, py, crate::output::png::LINE_COLOUR);
+        }
+    }
     match img.save(&a.png) {
         Ok(()) => {
             eprintln!("mesoshock: wrote {} ({} × {} pixels for {} × {} cells)", a.png.display(), img.width, img.height, g.nx, g.ny);

@@ -275,16 +275,32 @@ fn setup_draws_the_initial_materials() {
     let out = bin().arg("setup").arg(reference()).arg("--png").arg(&png_path).output().unwrap();
     assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     let s = scene(&[]);
-    let [nx, ny] = s.grid.cells.map(|n| n as usize);
-    let k = mesoshock::output::png::scale_for(nx, ny);
+    let g = mesoshock::setup::grid(&s);
+    let lay = mesoshock::plot::map::field_layout(&mesoshock::plot::map::MapGeometry::of(&g));
+    let m = lay.map;
+    let k = mesoshock::output::png::scale_for(g.nx, g.ny);
     let (w, h, rgb) = decode(&png_path);
-    assert_eq!((w as usize, h as usize), (nx * k, ny * k));
-    let count = |c: [u8; 3]| rgb.chunks(3).filter(|p| *p == c).count();
+    let (w, h) = (w as usize, h as usize);
+    // The map, one block of pixels per cell, inside a frame with axes and a legend.
+    assert_eq!((m.w, m.h, h), (g.nx * k, g.ny * k, lay.height));
+    assert!(w > m.x + m.w + 40, "a legend right of the map: {w}");
+    let px = |x: usize, y: usize| -> [u8; 3] { rgb[3 * (y * w + x)..3 * (y * w + x) + 3].try_into().unwrap() };
+    let on_map = |c: [u8; 3]| (m.y..m.y + m.h).flat_map(|y| (m.x..m.x + m.w).map(move |x| (x, y))).filter(|&(x, y)| px(x, y) == c).count();
     use mesoshock::output::png::{LINE_COLOUR, VOID_COLOUR, material_colour};
-    assert!(count(material_colour("chondrule", 1)) > 0);
-    assert!(count(material_colour("matrix", 0)) > count(material_colour("chondrule", 1)));
-    assert!(count(VOID_COLOUR) > 0);
-    assert_eq!(count(LINE_COLOUR), 4 * h as usize, "four plate-boundary lines");
+    assert!(on_map(material_colour("chondrule", 1)) > 0);
+    assert!(on_map(material_colour("matrix", 0)) > on_map(material_colour("chondrule", 1)));
+    assert!(on_map(VOID_COLOUR) > 0);
+    assert_eq!(on_map(LINE_COLOUR), 4 * m.h, "four plate-boundary lines across the map");
+    let dark = |xs: std::ops::Range<usize>, ys: std::ops::Range<usize>| {
+        xs.flat_map(|x| ys.clone().map(move |y| (x, y))).filter(|&(x, y)| px(x, y).iter().all(|&c| c < 100)).count()
+    };
+    assert!(dark(0..m.x - 8, m.y..m.y + m.h) > 20, "y axis numbers and label");
+    assert!(dark(m.x..m.x + m.w, m.y + m.h + 8..h) > 40, "x axis numbers and label");
+    // the legend: a swatch of each material and of void, with its name, right of the map
+    let legend = |c: [u8; 3]| (m.y..h).flat_map(|y| (m.x + m.w..w).map(move |x| (x, y))).filter(|&(x, y)| px(x, y) == c).count();
+    for c in [material_colour("matrix", 0), material_colour("chondrule", 1), VOID_COLOUR] {
+        assert!(legend(c) > 20, "legend swatch {c:?}");
+    }
     // an existing file is kept without --force
     let again = bin().arg("setup").arg(reference()).arg("--png").arg(&png_path).output().unwrap();
     assert_eq!(again.status.code(), Some(2));

@@ -65,22 +65,6 @@ impl Image {
         w.write_image_data(&self.rgb).map_err(|e| fail(&e))?;
         w.finish().map_err(|e| fail(&e))
     }
-
-    /// Paints `field` (ny × nx, row 0 at the bottom) at the top-left corner with
-    /// `scale` pixels per cell, colouring each cell with `colour`.
-    fn paint_grid(&mut self, nx: usize, ny: usize, scale: usize, colour: impl Fn(usize) -> [u8; 3]) {
-        for j in 0..ny {
-            for i in 0..nx {
-                let c = colour(j * nx + i);
-                let top = (ny - 1 - j) * scale;
-                for py in top..top + scale {
-                    for px in i * scale..(i + 1) * scale {
-                        self.put(px, py, c);
-                    }
-                }
-            }
-        }
-    }
 }
 
 /// Viridis colour map at t ∈ [0, 1] (clamped): piecewise-linear in sRGB between
@@ -171,27 +155,6 @@ pub fn material_mix(colours: &[[u8; 3]], vfrac: &[Vec<f64>], k: usize) -> [u8; 3
     out
 }
 
-/// The material picture: each cell the volume-fraction-weighted mean of its
-/// materials' colours and void ([`VOID_COLOUR`]), `s` = [`scale_for`] pixels per cell,
-/// and a vertical line at each cell-index position in `lines` (fractional cell
-/// coordinates x/Δx from the left edge). `vfrac[m]` is ny × nx, row 0 at the bottom.
-pub fn material_image(names: &[String], vfrac: &[Vec<f64>], nx: usize, ny: usize, lines: &[f64]) -> Image {
-    let s = scale_for(nx, ny);
-    let mut img = Image::new(nx * s, ny * s, VOID_COLOUR);
-    let colours: Vec<[u8; 3]> = names.iter().enumerate().map(|(m, n)| material_colour(n, m)).collect();
-    img.paint_grid(nx, ny, s, |k| material_mix(&colours, vfrac, k));
-    for &x in lines {
-        let px = (x * s as f64).round();
-        if px >= 0.0 {
-            let px = (px as usize).min(img.width.saturating_sub(1));
-            for py in 0..img.height {
-                img.put(px, py, LINE_COLOUR);
-            }
-        }
-    }
-    img
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -229,16 +192,13 @@ mod tests {
     }
 
     #[test]
-    fn material_image_blends_and_marks_lines() {
-        let names = vec!["matrix".to_string(), "chondrule".to_string()];
+    fn material_mix_blends_by_volume_fraction_with_void() {
+        let names = ["matrix", "chondrule"];
+        let colours: Vec<[u8; 3]> = names.iter().enumerate().map(|(m, n)| material_colour(n, m)).collect();
         let vf = vec![vec![1.0, 0.0, 0.5, 0.0], vec![0.0, 1.0, 0.0, 0.0]];
-        let img = material_image(&names, &vf, 4, 1, &[2.0]);
-        let s = scale_for(4, 1);
-        assert_eq!((img.width, img.height), (4 * s, s));
-        assert_eq!(img.get(0, 0), material_colour("matrix", 0));
-        assert_eq!(img.get(s, 0), material_colour("chondrule", 1));
-        assert_eq!(img.get(3 * s, 0), VOID_COLOUR);
-        assert_eq!(img.get(2 * s, 0), LINE_COLOUR);
-        assert_eq!(img.get(2 * s + 1, 0), [43, 35, 30]);
+        assert_eq!(material_mix(&colours, &vf, 0), material_colour("matrix", 0));
+        assert_eq!(material_mix(&colours, &vf, 1), material_colour("chondrule", 1));
+        assert_eq!(material_mix(&colours, &vf, 3), VOID_COLOUR);
+        assert_eq!(material_mix(&colours, &vf, 2), [43, 35, 30], "half matrix, half void");
     }
 }
