@@ -226,6 +226,21 @@ pub fn main() -> i32 {
     }
 }
 
+/// What the summary's counts of clamped lookups and tension failures mean, when it
+/// has any (each is counted per evaluation: cells × cycles, not distinct cells).
+fn count_meanings(s: &crate::output::hdf5::RunSummary) -> Option<String> {
+    let mut parts = Vec::new();
+    if s.eos_clamps > 0 {
+        parts.push("a clamped lookup is an EOS evaluation whose state lay beyond its table's density or energy range, taken at the table's edge (docs/physics.md §5.1)");
+    }
+    if s.void_insertions > 0 {
+        parts.push(
+            "a tension failure is a cell-step in which a material fell below its tensile limit and was relaxed to it, opening void (docs/physics.md §2.4)",
+        );
+    }
+    (!parts.is_empty()).then(|| format!("counts per evaluation, cells × cycles: {}", parts.join("; ")))
+}
+
 /// A reader that goes away (`mesoshock eos info dunite-aneos | head -n 1`) ends the
 /// command quietly with exit code 0, as ripgrep does: Rust ignores SIGPIPE, so the
 /// print macros panic on the broken pipe; this hook exits instead. A run's output
@@ -308,6 +323,9 @@ fn cmd_run(a: RunArgs) -> i32 {
                 (None, _) => {
                     if !a.quiet {
                         eprintln!("mesoshock: done: {line} → {}", r.path.display());
+                        if let Some(meaning) = count_meanings(s) {
+                            eprintln!("mesoshock: {meaning}");
+                        }
                     }
                     EXIT_OK
                 }

@@ -232,3 +232,26 @@ fn the_bulk_porosity_field_is_nan_where_there_is_no_matter() {
     let fill = f.dataset("fields/000000/porosity").unwrap().attribute("fill").unwrap().read_string().unwrap();
     assert!(fill.contains("NaN") && fill.contains("1e-6"), "{fill}");
 }
+
+/// The run summary says what its counts of clamped lookups and tension failures are,
+/// on a line of its own, only when it has such counts.
+#[test]
+fn the_summary_explains_its_clamp_and_tension_counts() {
+    let dir = tempfile::tempdir().unwrap();
+    let reference = repo("configs/reference.toml");
+    let out = bin()
+        .arg("run")
+        .arg(&reference)
+        .args(["--set", "resolution.cppr=2.5", "--set", "time.max_cycles=200", "--set", "output.png=[]", "-o"])
+        .arg(dir.path().join("r.h5"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    let done = err.lines().find(|l| l.starts_with("mesoshock: done: ")).expect("summary line");
+    assert!(done.contains("EOS table lookups clamped") && done.contains("tension failures"), "{done}");
+    let meaning = err.lines().find(|l| l.starts_with("mesoshock: counts per evaluation")).expect("the counts explained");
+    assert!(meaning.contains("beyond its table's density or energy range") && meaning.contains("below its tensile limit"), "{meaning}");
+    let out = bin().arg("run").arg(sod()).arg("-o").arg(dir.path().join("s.h5")).output().unwrap();
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("counts per evaluation"), "no counts, no explanation");
+}
