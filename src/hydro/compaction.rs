@@ -3,7 +3,7 @@
 //! reads: one volumetric strain per material (the default) or one per cell shared by
 //! all materials, with the options of [`CompactionHistory`] (docs/physics.md §3.10).
 //!
-//! The per-cell strain is a cell field like the stress: a sparse mixed-cell layout
+//! The per-cell strain is a cell field like the density: a sparse mixed-cell layout
 //! keeps it dense, beside the cell's mass and momentum, and keeps α only per material
 //! present.
 
@@ -20,9 +20,9 @@ pub const AT_REST_SPEED: f64 = 1e-4;
 /// mesoshock's own model; all three on is the iSALE-like one (docs/physics.md §3.10).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct CompactionHistory {
-    /// One compaction strain per cell, shared by every material and remapped
-    /// mass-weighted over all of them (chondrules included), instead of one per
-    /// porous material remapped as its reference density.
+    /// One compaction strain per cell, shared by every material (chondrules
+    /// included) and remapped as the matter's reference density
+    /// ([`MaterialState::advect_cell_strain`]), instead of one per porous material.
     pub cell_strain: bool,
     /// A state on the less compacted side of the master curve compacts from its
     /// present α along the local slope ([`crate::porosity::EpsAlpha::update_along_local_slope`])
@@ -49,11 +49,6 @@ impl MaterialState {
         self.cell_strain0 = vec![0.0; n];
         self.cell_strain1 = vec![0.0; n];
         self.cell_scratch = [vec![0.0; n], vec![0.0; n]];
-    }
-
-    /// The compaction history's options.
-    pub fn compaction_history(&self) -> CompactionHistory {
-        self.porosity.history
     }
 
     /// The per-cell compaction strain (level 0; empty unless `cell_strain`).
